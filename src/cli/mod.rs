@@ -1,0 +1,131 @@
+//! The `oprc` command line: parse, call the library, print. Errors reach the user as one
+//! sentence on stderr with a non-zero exit code.
+
+mod demo;
+mod run;
+mod text;
+mod verify;
+
+use std::io::Write;
+
+use clap::{Parser, Subcommand};
+
+use crate::policy::registry::registry;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "oprc",
+    version,
+    about = "Multi-drone coverage simulator with two altitudes and unknown detail requirements",
+    long_about = "Multi-drone coverage simulator with two altitudes and unknown detail \
+                  requirements.\n\nWith no command, runs a built-in demo scenario."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run one scenario and print its result.
+    Run(run::RunArgs),
+    /// Re-simulate replays and check that their recorded results hold.
+    Verify(verify::VerifyArgs),
+    /// List the policies.
+    Policies {
+        /// Also list each policy's parameters.
+        #[arg(long, short)]
+        verbose: bool,
+    },
+}
+
+/// Runs the command line; returns the process exit code.
+pub fn main() -> i32 {
+    std::panic::set_hook(Box::new(|info| {
+        let message = info
+            .payload()
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| info.payload().downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown".to_string());
+        let at = info
+            .location()
+            .map(|l| format!(" at {}:{}", l.file(), l.line()))
+            .unwrap_or_default();
+        eprintln!("oprc: internal error{at}: {message} (this is a bug in oprc; please report it)");
+    }));
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return usage_error(e),
+    };
+    let result = match cli.command {
+        None => demo::run(),
+        Some(Command::Run(args)) => run::run(args),
+        Some(Command::Verify(args)) => verify::run(args),
+        Some(Command::Policies { verbose }) => policies(verbose),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("oprc: {}", one_line(&format!("{e:#}")));
+            1
+        }
+    }
+}
+
+/// Help and version go to stdout as clap writes them; every other clap error is cut to its
+/// first line.
+fn usage_error(e: clap::Error) -> i32 {
+    use clap::error::ErrorKind;
+    match e.kind() {
+        ErrorKind::DisplayHelp
+        | ErrorKind::DisplayVersion
+        | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            let _ = e.print();
+            if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                2
+            } else {
+                0
+            }
+        }
+        _ => {
+            let rendered = e.render().to_string();
+            let first = rendered.lines().next().unwrap_or("invalid arguments");
+            let first = first.strip_prefix("error: ").unwrap_or(first);
+            eprintln!("oprc: {first} (see 'oprc --help')");
+            2
+        }
+    }
+}
+
+fn one_line(message: &str) -> String {
+    message.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// Prints to stdout; a closed pipe (`oprc … | head`) is not an error.
+pub(crate) fn emit(text: &str) -> anyhow::Result<()> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e.into()),
+        _ => Ok(()),
+    }
+}
+
+fn policies(verbose: bool) -> anyhow::Result<i32> {
+    let entries = registry();
+    let width = entries.iter().map(|e| e.name.len()).max().unwrap_or(0);
+    let mut out = String::new();
+    for entry in entries {
+        out.push_str(&format!("{:width$}  {}\n", entry.name, entry.summary));
+        if verbose {
+            for p in entry.params {
+                out.push_str(&format!(
+                    "{:width$}    --param {}=…  {} (default: {})\n",
+                    "", p.name, p.doc, p.default
+                ));
+            }
+        }
+    }
+    emit(&out)?;
+    Ok(0)
+}

@@ -1,0 +1,175 @@
+//! `oprc run`: one scenario.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::Instant;
+
+use anyhow::{Context, bail};
+use clap::Args;
+
+use crate::formats::env_file;
+use crate::formats::replay::{self, Replay};
+use crate::formats::result_line::ResultLine;
+use crate::policy::{PolicyContext, PolicySpec, build, parse_param};
+use crate::world::{
+    DEFAULT_TIME_LIMIT, Drone, Failure, Position, Scenario, ScenarioConfig, Stepping, Time,
+};
+
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    /// Environment file (.env).
+    env: PathBuf,
+    /// Policy name (see `oprc policies`); default `random`, or `script` with --script.
+    #[arg(long, short)]
+    policy: Option<String>,
+    /// A policy parameter; the value is JSON when it parses as JSON, else a string.
+    #[arg(long = "param", value_name = "KEY=VALUE", value_parser = parse_param_arg)]
+    params: Vec<(String, serde_json::Value)>,
+    /// Commands for the `script` policy, e.g. "1:Ascend 1:NE 1:Descend".
+    #[arg(long, conflicts_with = "script_file")]
+    script: Option<String>,
+    /// A file holding commands for the `script` policy.
+    #[arg(long, value_name = "FILE")]
+    script_file: Option<PathBuf>,
+    /// Number of drones.
+    #[arg(long, short, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    drones: u32,
+    /// Seed of every random draw (dropout, random policies).
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Probability per time step that one drone fails (never the last one).
+    #[arg(long, default_value_t = 0.0, value_name = "P", value_parser = parse_probability)]
+    dropout: f64,
+    /// Fail drone ID at time T (repeatable; never the last operational drone).
+    #[arg(long = "fail", value_name = "ID@T", value_parser = parse_failure)]
+    fail: Vec<Failure>,
+    /// Start position instead of the default (the lowest x, then lowest y, in bounds).
+    #[arg(long, value_name = "X,Y", value_parser = parse_position)]
+    start: Option<Position>,
+    /// Stop an incomplete scenario at this time.
+    #[arg(long, default_value_t = DEFAULT_TIME_LIMIT, value_name = "T")]
+    time_limit: Time,
+    /// Write the replay to this file.
+    #[arg(long, value_name = "FILE")]
+    replay: Option<PathBuf>,
+    /// Print one JSON result object (a batch result line).
+    #[arg(long)]
+    json: bool,
+    /// Visit every time step instead of skipping the ones where nothing can change (same
+    /// results, slower; for checking the engine).
+    #[arg(long)]
+    step_by_step: bool,
+}
+
+fn parse_param_arg(text: &str) -> Result<(String, serde_json::Value), String> {
+    parse_param(text).ok_or_else(|| "expected KEY=VALUE, e.g. seed=3".to_string())
+}
+
+fn parse_probability(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(p) if (0.0..=1.0).contains(&p) => Ok(p),
+        _ => Err("expected a probability from 0 to 1, e.g. 0.0005".to_string()),
+    }
+}
+
+fn parse_failure(text: &str) -> Result<Failure, String> {
+    let parsed = text
+        .split_once('@')
+        .and_then(|(id, t)| Some((id.parse::<u32>().ok()?, t.parse::<Time>().ok()?)));
+    match parsed {
+        Some((id, t)) if id > 0 => Ok(Failure {
+            t,
+            drone: Drone(id),
+        }),
+        _ => Err("expected ID@T with a drone id from 1 and a time, e.g. 2@150".to_string()),
+    }
+}
+
+fn parse_position(text: &str) -> Result<Position, String> {
+    text.split_once(',')
+        .and_then(|(x, y)| Some((x.trim().parse().ok()?, y.trim().parse().ok()?)))
+        .ok_or_else(|| "expected X,Y, e.g. 0,0".to_string())
+}
+
+impl RunArgs {
+    fn policy_spec(&self) -> anyhow::Result<PolicySpec> {
+        let scripted = self.script.is_some() || self.script_file.is_some();
+        let name = match (&self.policy, scripted) {
+            (Some(p), true) if p != "script" => {
+                bail!("--script and --script-file are for --policy script, not '{p}'")
+            }
+            (Some(p), _) => p.clone(),
+            (None, true) => "script".to_string(),
+            (None, false) => "random".to_string(),
+        };
+        let mut spec = PolicySpec::named(&name);
+        spec.params.extend(self.params.iter().cloned());
+        if let Some(script) = &self.script {
+            spec.params.insert("script".into(), script.clone().into());
+        }
+        if let Some(path) = &self.script_file {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("cannot read script file {}", path.display()))?;
+            spec.params.insert("script".into(), text.into());
+        }
+        Ok(spec)
+    }
+}
+
+pub fn run(args: RunArgs) -> anyhow::Result<i32> {
+    let env = Arc::new(env_file::read(&args.env)?);
+    let spec = args.policy_spec()?;
+    let config = ScenarioConfig {
+        drones: args.drones,
+        start: args.start,
+        seed: args.seed,
+        dropout: args.dropout,
+        scheduled_failures: args.fail.clone(),
+        time_limit: args.time_limit,
+        stepping: if args.step_by_step {
+            Stepping::EveryStep
+        } else {
+            Stepping::EventDriven
+        },
+    };
+    let policy = build(
+        &spec,
+        &PolicyContext {
+            drones: args.drones,
+            seed: args.seed,
+        },
+    )?;
+    let scenario = Scenario::new(Arc::clone(&env), policy, &config)
+        .with_context(|| format!("environment file {}", args.env.display()))?;
+    let clock = Instant::now();
+    let (outcome, _) = scenario.run();
+    let wall_ms = clock.elapsed().as_secs_f64() * 1e3;
+
+    if let Some(path) = &args.replay {
+        let recorded = Replay::record(&env, &config, spec.clone(), &outcome);
+        replay::write(path, &recorded)
+            .with_context(|| format!("cannot write replay {}", path.display()))?;
+    }
+    let line = ResultLine {
+        env: args.env.display().to_string(),
+        policy: spec.name.clone(),
+        drones: args.drones,
+        seed: args.seed,
+        dropout: args.dropout,
+        completed: outcome.completed,
+        time: outcome.time,
+        lower_bound: None,
+        cells: env.footprint().len(),
+        decisions: outcome.decisions,
+        rejected: outcome.rejected,
+        failures: outcome.failures.len(),
+        wall_ms: (wall_ms * 1000.0).round() / 1000.0,
+        replay: args.replay.as_ref().map(|p| p.display().to_string()),
+    };
+    if args.json {
+        super::emit(&format!("{}\n", serde_json::to_string(&line)?))?;
+    } else {
+        super::emit(&super::text::describe_result(&line))?;
+    }
+    Ok(0)
+}

@@ -1,0 +1,21 @@
+//! Writes a file so that a reader never sees it half written: a temporary file in the same
+//! folder, flushed to disk, then renamed over the target.
+
+use std::io::Write;
+use std::path::Path;
+
+/// Writes `contents` to `path` atomically.
+pub fn write_atomically(path: &Path, contents: &[u8]) -> std::io::Result<()> {
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let mut tmp = tempfile::Builder::new()
+        .prefix(".oprc-")
+        .suffix(".tmp")
+        .tempfile_in(dir)?;
+    tmp.write_all(contents)?;
+    tmp.as_file().sync_all()?;
+    tmp.persist(path).map_err(|e| e.error)?;
+    Ok(())
+}

@@ -1,0 +1,114 @@
+//! The `.env` text format of oprc_env (SPEC section 1.1).
+//!
+//! Line k (from 0) holds the cells with y = k, column j (from 0) the cells with x = j, so the
+//! file reads upside down compared with a North-up map. `H` is Close, `L` is Far, a space is
+//! out of bounds. Error messages count lines and columns from 1, as editors do.
+
+use std::path::Path;
+
+use thiserror::Error;
+
+use crate::world::{DetailReq, Environment, Patch};
+
+#[derive(Debug, Error, PartialEq, Eq)]
+pub enum EnvFileError {
+    #[error(
+        "line {line}, column {column}: unexpected character {found:?} (expected 'H' for Close, 'L' for Far or a space for out of bounds)"
+    )]
+    BadCharacter {
+        line: usize,
+        column: usize,
+        found: char,
+    },
+    #[error("the file is empty")]
+    Empty,
+    #[error("the file has no cell: no 'H' or 'L'")]
+    NoCells,
+}
+
+/// Parses `.env` text. Lines end in `\n` or `\r\n`; trailing spaces and empty lines mean
+/// nothing.
+///
+/// ```
+/// use oprc::formats::env_file::parse;
+/// use oprc::world::{DetailReq, Patch};
+/// let env = parse("LLL\nLHL\nLLL").unwrap();
+/// assert_eq!(env.footprint().len(), 9);
+/// assert_eq!(env.patch((1, 1)), Some(Patch(DetailReq::Close)));
+/// assert!(parse("LxL").is_err());
+/// ```
+pub fn parse(text: &str) -> Result<Environment, EnvFileError> {
+    if text.is_empty() {
+        return Err(EnvFileError::Empty);
+    }
+    let mut patches = Vec::new();
+    for (y, line) in text.split('\n').enumerate() {
+        let line = line.strip_suffix('\r').unwrap_or(line);
+        for (x, c) in line.chars().enumerate() {
+            let detail = match c {
+                'H' => DetailReq::Close,
+                'L' => DetailReq::Far,
+                ' ' => continue,
+                found => {
+                    return Err(EnvFileError::BadCharacter {
+                        line: y + 1,
+                        column: x + 1,
+                        found,
+                    });
+                }
+            };
+            let pos = (i32::try_from(x), i32::try_from(y));
+            if let (Ok(x), Ok(y)) = pos {
+                patches.push(((x, y), Patch(detail)));
+            }
+        }
+    }
+    Environment::from_patches(patches).map_err(|_| EnvFileError::NoCells)
+}
+
+/// Writes `.env` text: lines from the lowest y up, no trailing spaces, `\n` after each line.
+/// An environment whose minimum x or y is not 0 is shifted so that it is.
+///
+/// ```
+/// use oprc::formats::env_file::{parse, write};
+/// let text = "  HLLH\nHHHLL\n";
+/// assert_eq!(write(&parse(text).unwrap()), text);
+/// ```
+pub fn write(env: &Environment) -> String {
+    let grid = env.grid();
+    let (x0, y0) = grid.origin();
+    let mut out = String::with_capacity(grid.len() + grid.height() as usize);
+    for y in y0..y0 + grid.height() {
+        let mut line: String = (x0..x0 + grid.width())
+            .map(|x| match env.patch((x, y)) {
+                Some(Patch(DetailReq::Close)) => 'H',
+                Some(Patch(DetailReq::Far)) => 'L',
+                None => ' ',
+            })
+            .collect();
+        line.truncate(line.trim_end_matches(' ').len());
+        out.push_str(&line);
+        out.push('\n');
+    }
+    out
+}
+
+/// Reads and parses an `.env` file; the error names the file.
+pub fn read(path: &Path) -> Result<Environment, ReadError> {
+    let text = std::fs::read_to_string(path).map_err(|e| ReadError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })?;
+    parse(&text).map_err(|error| ReadError::Parse {
+        path: path.display().to_string(),
+        error,
+    })
+}
+
+#[derive(Debug, Error)]
+pub enum ReadError {
+    #[error("cannot read environment file {path}: {message}")]
+    Io { path: String, message: String },
+    #[error("environment file {path}: {error}")]
+    Parse { path: String, error: EnvFileError },
+}

@@ -1,0 +1,332 @@
+//! Replay files, version 1 (SPEC section 6): a scenario's inputs, every non-empty decision and
+//! every failure, from which the rules re-create every frame without the policy.
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::sync::Arc;
+
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+use thiserror::Error;
+
+use super::atomic::write_atomically;
+use super::env_file::{self, EnvFileError};
+use crate::policy::{HistoryPlayback, PolicySpec};
+use crate::world::{
+    Environment, Failure, MoveHistory, Outcome, Position, Scenario, ScenarioConfig, ScenarioError,
+    Stepping, Time,
+};
+
+pub const FORMAT: &str = "oprc-replay";
+pub const VERSION: u64 = 1;
+
+/// A replay file's contents. Unknown fields are ignored when reading.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Replay {
+    pub format: String,
+    pub version: u64,
+    /// The environment in `.env` text.
+    pub environment: String,
+    pub start: Position,
+    pub drones: u32,
+    pub policy: PolicySpec,
+    pub seed: u64,
+    pub dropout: f64,
+    pub time_limit: Time,
+    pub history: MoveHistory,
+    pub failures: Vec<Failure>,
+    pub result: ReplayResult,
+    /// Counts for reports; checked by `verify` when present.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stats: Option<ReplayStats>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ReplayResult {
+    pub completed: bool,
+    pub time: Time,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ReplayStats {
+    pub decisions: u64,
+    pub rejected: u64,
+}
+
+#[derive(Debug, Error)]
+pub enum ReplayError {
+    #[error("not valid JSON: {0}")]
+    Json(String),
+    #[error("not an oprc replay: {0}")]
+    NotAReplay(String),
+    #[error("replay version {0} is newer than this oprc reads (up to {VERSION}); use a newer oprc")]
+    NewerVersion(u64),
+    #[error("field {path}: {message}")]
+    Field { path: String, message: String },
+    #[error("field environment: {0}")]
+    Environment(#[from] EnvFileError),
+    #[error("{0}")]
+    Invalid(String),
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+}
+
+/// A replay file that could not be read, with its path.
+#[derive(Debug, Error)]
+pub enum ReadError {
+    #[error("cannot read replay {path}: {message}")]
+    Io { path: String, message: String },
+    #[error("replay {path}: {error}")]
+    Replay { path: String, error: ReplayError },
+}
+
+impl Replay {
+    /// Records a finished scenario.
+    pub fn record(
+        env: &Environment,
+        config: &ScenarioConfig,
+        policy: PolicySpec,
+        outcome: &Outcome,
+    ) -> Replay {
+        Replay {
+            format: FORMAT.to_string(),
+            version: VERSION,
+            environment: env_file::write(env),
+            start: config
+                .start
+                .unwrap_or_else(|| env.footprint().default_start()),
+            drones: config.drones,
+            policy,
+            seed: config.seed,
+            dropout: config.dropout,
+            time_limit: config.time_limit,
+            history: outcome.history.clone(),
+            failures: outcome.failures.clone(),
+            result: ReplayResult {
+                completed: outcome.completed,
+                time: outcome.time,
+            },
+            stats: Some(ReplayStats {
+                decisions: outcome.decisions,
+                rejected: outcome.rejected,
+            }),
+        }
+    }
+
+    /// Reads replay JSON, refusing another format, a newer version and inconsistent fields.
+    pub fn from_json(text: &str) -> Result<Replay, ReplayError> {
+        let value: Value =
+            serde_json::from_str(text).map_err(|e| ReplayError::Json(e.to_string()))?;
+        let Some(object) = value.as_object() else {
+            return Err(ReplayError::NotAReplay("the JSON is not an object".into()));
+        };
+        match object.get("format") {
+            Some(Value::String(f)) if f == FORMAT => {}
+            Some(other) => {
+                return Err(ReplayError::NotAReplay(format!(
+                    "\"format\" is {other}, not \"{FORMAT}\""
+                )));
+            }
+            None => return Err(ReplayError::NotAReplay("it has no \"format\" field".into())),
+        }
+        match object.get("version").and_then(Value::as_u64) {
+            Some(v) if v > VERSION => return Err(ReplayError::NewerVersion(v)),
+            Some(v) if v >= 1 => {}
+            _ => {
+                return Err(ReplayError::Field {
+                    path: "version".into(),
+                    message: format!("must be an integer from 1 to {VERSION}"),
+                });
+            }
+        }
+        let replay: Replay =
+            serde_path_to_error::deserialize(value).map_err(|e| ReplayError::Field {
+                path: e.path().to_string(),
+                message: e.inner().to_string(),
+            })?;
+        replay.check()?;
+        Ok(replay)
+    }
+
+    /// Consistency a reader can check without simulating.
+    fn check(&self) -> Result<(), ReplayError> {
+        let invalid = |m: String| Err(ReplayError::Invalid(m));
+        if self.drones == 0 {
+            return invalid("field drones: a scenario needs at least one drone".into());
+        }
+        if !(0.0..=1.0).contains(&self.dropout) {
+            return invalid(format!(
+                "field dropout: {} is not within [0, 1]",
+                self.dropout
+            ));
+        }
+        for (i, pair) in self.history.windows(2).enumerate() {
+            if pair[1].t <= pair[0].t {
+                return invalid(format!(
+                    "field history[{}]: time {} does not come after {}",
+                    i + 1,
+                    pair[1].t,
+                    pair[0].t
+                ));
+            }
+        }
+        if let Some(e) = self.history.iter().position(|e| e.t >= self.time_limit) {
+            return invalid(format!(
+                "field history[{e}]: time {} is not before the time limit {}",
+                self.history[e].t, self.time_limit
+            ));
+        }
+        for (i, f) in self.failures.iter().enumerate() {
+            if f.drone.0 == 0 || f.drone.0 > self.drones {
+                return invalid(format!(
+                    "field failures[{i}]: there is no drone {} (the drones are numbered 1 to {})",
+                    f.drone.0, self.drones
+                ));
+            }
+            if i > 0 && f.t < self.failures[i - 1].t {
+                return invalid(format!(
+                    "field failures[{i}]: time {} comes before {}",
+                    f.t,
+                    self.failures[i - 1].t
+                ));
+            }
+        }
+        if self.result.time > self.time_limit {
+            return invalid(format!(
+                "field result.time: {} is after the time limit {}",
+                self.result.time, self.time_limit
+            ));
+        }
+        Ok(())
+    }
+
+    /// JSON with one history entry per line, so a replay reads well and diffs well.
+    pub fn to_json(&self) -> String {
+        let value = serde_json::to_value(self).expect("a replay serialises");
+        let Value::Object(fields) = value else {
+            unreachable!("a replay serialises to an object")
+        };
+        let mut out = String::from("{\n");
+        let last = fields.len().saturating_sub(1);
+        for (i, (key, value)) in fields.iter().enumerate() {
+            let key = Value::String(key.clone());
+            match value {
+                Value::Array(items) if !items.is_empty() => {
+                    let _ = writeln!(out, "  {key}: [");
+                    for (j, item) in items.iter().enumerate() {
+                        let comma = if j + 1 < items.len() { "," } else { "" };
+                        let _ = writeln!(out, "    {item}{comma}");
+                    }
+                    out.push_str("  ]");
+                }
+                _ => {
+                    let _ = write!(out, "  {key}: {value}");
+                }
+            }
+            out.push_str(if i < last { ",\n" } else { "\n" });
+        }
+        out.push_str("}\n");
+        out
+    }
+
+    /// The environment the replay ran on.
+    pub fn environment(&self) -> Result<Environment, ReplayError> {
+        Ok(env_file::parse(&self.environment)?)
+    }
+
+    /// Re-runs the recorded decisions and failures through the rules.
+    pub fn resimulate(&self, stepping: Stepping) -> Result<Resimulation, ReplayError> {
+        let env = Arc::new(self.environment()?);
+        let config = ScenarioConfig {
+            drones: self.drones,
+            start: Some(self.start),
+            seed: self.seed,
+            dropout: 0.0,
+            scheduled_failures: self.failures.clone(),
+            time_limit: self.time_limit,
+            stepping,
+        };
+        let playback = HistoryPlayback::new(self.history.clone());
+        let (outcome, playback) = Scenario::new(env, playback, &config)?.run();
+        Ok(Resimulation {
+            unplayed: playback.unplayed(),
+            outcome,
+        })
+    }
+
+    /// Re-simulates and lists every way the recording disagrees with the rules.
+    pub fn verify(&self) -> Result<Vec<String>, ReplayError> {
+        let sim = self.resimulate(Stepping::EventDriven)?;
+        let mut problems = Vec::new();
+        let got = ReplayResult {
+            completed: sim.outcome.completed,
+            time: sim.outcome.time,
+        };
+        if got != self.result {
+            problems.push(format!(
+                "recorded result is {} but re-simulation gives {}",
+                describe(self.result),
+                describe(got)
+            ));
+        }
+        if sim.outcome.failures != self.failures {
+            problems.push(format!(
+                "recorded {} failures but {} of them happen when re-simulated",
+                self.failures.len(),
+                sim.outcome.failures.len()
+            ));
+        }
+        if sim.unplayed > 0 {
+            problems.push(format!(
+                "{} history entries fall after the scenario ended",
+                sim.unplayed
+            ));
+        }
+        if let Some(stats) = self.stats {
+            let got = ReplayStats {
+                decisions: sim.outcome.decisions,
+                rejected: sim.outcome.rejected,
+            };
+            if got != stats {
+                problems.push(format!(
+                    "recorded {} decisions and {} rejected commands, re-simulation gives {} and {}",
+                    stats.decisions, stats.rejected, got.decisions, got.rejected
+                ));
+            }
+        }
+        Ok(problems)
+    }
+}
+
+fn describe(r: ReplayResult) -> String {
+    if r.completed {
+        format!("completed at t = {}", r.time)
+    } else {
+        format!("incomplete at t = {}", r.time)
+    }
+}
+
+/// What re-simulating a replay gave.
+#[derive(Clone, Debug)]
+pub struct Resimulation {
+    pub outcome: Outcome,
+    /// History entries the scenario never reached.
+    pub unplayed: usize,
+}
+
+/// Reads a replay file; the error names the file.
+pub fn read(path: &Path) -> Result<Replay, ReadError> {
+    let text = std::fs::read_to_string(path).map_err(|e| ReadError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })?;
+    Replay::from_json(&text).map_err(|error| ReadError::Replay {
+        path: path.display().to_string(),
+        error,
+    })
+}
+
+/// Writes a replay file atomically.
+pub fn write(path: &Path, replay: &Replay) -> std::io::Result<()> {
+    write_atomically(path, replay.to_json().as_bytes())
+}

@@ -1,0 +1,60 @@
+//! Policies: what decides the drones' next actions (thesis section 2.1.3).
+//!
+//! Each policy is its own module behind the [`Policy`] trait; [`registry`] builds one from a
+//! name and parameters for every command.
+
+mod params;
+mod playback;
+mod random;
+pub mod registry;
+mod script;
+
+use crate::world::{NextActions, Time, WorldView};
+
+pub use params::{ParamDoc, PolicyParams, parse_param};
+pub use playback::HistoryPlayback;
+pub use random::RandomPolicy;
+pub use registry::{PolicyContext, PolicyEntry, PolicyError, PolicySpec, build};
+pub use script::{ScriptError, ScriptPolicy};
+
+/// Decides NextActions from a WorldView and keeps whatever state it needs between calls.
+///
+/// The engine asks at every step in which a drone waits for a command or a drone failed, and
+/// at the times [`Policy::wake_time`] names. A policy must return no commands when asked at
+/// any other step (it may be, by step-by-step stepping): that is what lets the engine skip
+/// those steps with identical results.
+pub trait Policy {
+    /// The commands for the step starting at `view.time`.
+    fn next_move(&mut self, view: &WorldView<'_>) -> NextActions;
+
+    /// The earliest time at or after `now` at which the policy must be asked even if no drone
+    /// waits; `None` (the default) when only waiting drones and failures matter.
+    fn wake_time(&self, _now: Time) -> Option<Time> {
+        None
+    }
+}
+
+/// A policy that carries what it learned from one scenario into the next (thesis section 2.3).
+pub trait PersistentPolicy: Policy {
+    /// Turns the policy that finished a scenario into the policy for the next one, whose first
+    /// WorldView is `next`.
+    fn cleanup(&mut self, next: &WorldView<'_>);
+}
+
+impl<P: Policy + ?Sized> Policy for Box<P> {
+    fn next_move(&mut self, view: &WorldView<'_>) -> NextActions {
+        (**self).next_move(view)
+    }
+    fn wake_time(&self, now: Time) -> Option<Time> {
+        (**self).wake_time(now)
+    }
+}
+
+impl<P: Policy + ?Sized> Policy for &mut P {
+    fn next_move(&mut self, view: &WorldView<'_>) -> NextActions {
+        (**self).next_move(view)
+    }
+    fn wake_time(&self, now: Time) -> Option<Time> {
+        (**self).wake_time(now)
+    }
+}

@@ -1,0 +1,142 @@
+//! Builds a policy from a name and parameters; every command goes through here.
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use crate::world::rng::{Stream, seeded};
+
+use super::params::{ParamDoc, Params, PolicyParams};
+use super::{PersistentPolicy, RandomPolicy, ScriptError, ScriptPolicy};
+
+/// A policy named with its parameters, as recorded in a replay (`{"name": …, "params": {…}}`).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct PolicySpec {
+    pub name: String,
+    #[serde(default)]
+    pub params: PolicyParams,
+}
+
+impl PolicySpec {
+    pub fn named(name: &str) -> PolicySpec {
+        PolicySpec {
+            name: name.to_string(),
+            params: PolicyParams::new(),
+        }
+    }
+}
+
+/// What a policy may know before the scenario starts, besides its first WorldView.
+#[derive(Clone, Copy, Debug)]
+pub struct PolicyContext {
+    pub drones: u32,
+    /// The scenario's seed; a policy draws from its own stream of it.
+    pub seed: u64,
+}
+
+#[derive(Debug, Error, PartialEq)]
+pub enum PolicyError {
+    #[error("unknown policy '{name}' (known policies: {known}; `oprc policies` describes them)")]
+    UnknownPolicy { name: String, known: String },
+    #[error("policy '{policy}' has no parameter '{param}' (its parameters: {known})")]
+    UnknownParam {
+        policy: String,
+        param: String,
+        known: String,
+    },
+    #[error("policy '{policy}' parameter '{param}' must be {expected}, not {got}")]
+    BadParam {
+        policy: String,
+        param: String,
+        expected: String,
+        got: String,
+    },
+    #[error(
+        "policy 'script' needs its commands: give --script \"1:Ascend 1:NE\" or --script-file FILE"
+    )]
+    MissingScript,
+    #[error("policy 'script': {0}")]
+    Script(#[from] ScriptError),
+}
+
+type Builder = fn(&Params<'_>, &PolicyContext) -> Result<Box<dyn PersistentPolicy>, PolicyError>;
+
+/// One policy the registry can build.
+pub struct PolicyEntry {
+    pub name: &'static str,
+    /// One line for `oprc policies`.
+    pub summary: &'static str,
+    pub params: &'static [ParamDoc],
+    build: Builder,
+}
+
+const ENTRIES: &[PolicyEntry] = &[
+    PolicyEntry {
+        name: "random",
+        summary: "every waiting drone takes a uniformly random valid action (the floor)",
+        params: &[
+            ParamDoc {
+                name: "seed",
+                default: "the scenario's seed",
+                doc: "seed of the policy's own random stream",
+            },
+            ParamDoc {
+                name: "hover",
+                default: "false",
+                doc: "whether Hover is among the choices",
+            },
+        ],
+        build: |p, ctx| {
+            let seed = p.u64("seed")?.unwrap_or(ctx.seed);
+            let hover = p.bool("hover")?.unwrap_or(false);
+            Ok(Box::new(RandomPolicy::new(
+                seeded(seed, Stream::Policy),
+                hover,
+            )))
+        },
+    },
+    PolicyEntry {
+        name: "script",
+        summary: "commands written out in advance, e.g. \"1:Ascend 1:NE 1:Descend\" (for tests and the thesis examples)",
+        params: &[ParamDoc {
+            name: "script",
+            default: "(required)",
+            doc: "tokens [DRONE:]ACTION[*COUNT]; each drone takes its next one when it waits",
+        }],
+        build: |p, ctx| {
+            let text = p.str("script")?.ok_or(PolicyError::MissingScript)?;
+            Ok(Box::new(ScriptPolicy::parse(text, ctx.drones)?))
+        },
+    },
+];
+
+/// Every policy, in the order `oprc policies` lists them.
+pub fn registry() -> &'static [PolicyEntry] {
+    ENTRIES
+}
+
+/// Builds the policy `spec` names for a scenario.
+///
+/// ```
+/// use oprc::policy::{PolicyContext, PolicySpec, build};
+/// let ctx = PolicyContext { drones: 3, seed: 0 };
+/// assert!(build(&PolicySpec::named("random"), &ctx).is_ok());
+/// assert!(build(&PolicySpec::named("teleport"), &ctx).is_err());
+/// ```
+pub fn build(
+    spec: &PolicySpec,
+    ctx: &PolicyContext,
+) -> Result<Box<dyn PersistentPolicy>, PolicyError> {
+    let entry = ENTRIES
+        .iter()
+        .find(|e| e.name == spec.name)
+        .ok_or_else(|| PolicyError::UnknownPolicy {
+            name: spec.name.clone(),
+            known: ENTRIES
+                .iter()
+                .map(|e| e.name)
+                .collect::<Vec<_>>()
+                .join(", "),
+        })?;
+    let params = Params::new(entry.name, entry.params, &spec.params)?;
+    (entry.build)(&params, ctx)
+}

@@ -1,0 +1,17 @@
+//! The state of all drones together (thesis section 2.1.2).
+
+use super::drone::{Action, Drone, DroneStatus};
+
+/// Every operational drone with what it is doing, ordered by drone id.
+/// Failed drones are not in it (SPEC section 5).
+pub type EnsembleStatus = Vec<(Drone, DroneStatus)>;
+
+/// Commands a policy issues at one time step: `(drone, action)` pairs. Only the first command
+/// to an operational, waiting drone counts; every other one is rejected (SPEC section 3).
+pub type NextActions = Vec<(Drone, Action)>;
+
+/// Position in `ensemble` of `drone`, if it is operational.
+#[inline]
+pub fn find_drone(ensemble: &EnsembleStatus, drone: Drone) -> Option<usize> {
+    ensemble.binary_search_by_key(&drone, |&(d, _)| d).ok()
+}

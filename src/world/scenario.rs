@@ -1,0 +1,261 @@
+//! One coverage scenario from deployment to completion (thesis section 2.1.5, SPEC section 3).
+//!
+//! The engine is event-driven: after a step in which every drone is in the middle of an action
+//! and nothing else is due, it jumps straight to the step in which the next action completes,
+//! the next failure happens or the policy asked to be woken. Those skipped steps could change
+//! nothing, so every result is the one step-by-step stepping gives ([`Stepping::EveryStep`]
+//! runs that way, and the tests compare the two).
+
+use std::sync::Arc;
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use super::drone::Time;
+use super::dropout::{Failure, FailurePlan};
+use super::ensemble::NextActions;
+use super::environment::{EnvError, Environment, Position};
+use super::world_state::WorldState;
+use crate::policy::Policy;
+
+/// Steps whose commands were non-empty, in time order, exactly as the policy returned them.
+pub type MoveHistory = Vec<HistoryEntry>;
+
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct HistoryEntry {
+    pub t: Time,
+    pub commands: NextActions,
+}
+
+/// Default time limit (SPEC section 3).
+pub const DEFAULT_TIME_LIMIT: Time = 100_000;
+
+/// How the engine visits time steps; both give the same results.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Stepping {
+    /// Skip the steps in which nothing can change.
+    #[default]
+    EventDriven,
+    /// Visit every step and ask the policy at each one.
+    EveryStep,
+}
+
+/// Everything about a scenario except the environment and the policy.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScenarioConfig {
+    pub drones: u32,
+    /// `None`: the default start (SPEC section 2).
+    pub start: Option<Position>,
+    pub seed: u64,
+    /// Per-step failure probability.
+    pub dropout: f64,
+    pub scheduled_failures: Vec<Failure>,
+    pub time_limit: Time,
+    pub stepping: Stepping,
+}
+
+impl Default for ScenarioConfig {
+    fn default() -> ScenarioConfig {
+        ScenarioConfig {
+            drones: 1,
+            start: None,
+            seed: 0,
+            dropout: 0.0,
+            scheduled_failures: Vec::new(),
+            time_limit: DEFAULT_TIME_LIMIT,
+            stepping: Stepping::EventDriven,
+        }
+    }
+}
+
+/// Why a scenario cannot start.
+#[derive(Debug, Error, PartialEq)]
+pub enum ScenarioError {
+    #[error(transparent)]
+    Environment(#[from] EnvError),
+    #[error("a scenario needs at least one drone")]
+    NoDrones,
+    #[error("dropout probability {0} is not within [0, 1]")]
+    BadDropout(f64),
+    #[error("a failure is scheduled for drone {0}, but the drones are numbered 1 to {1}")]
+    UnknownDrone(u32, u32),
+}
+
+/// How a scenario ended, with the counts a batch result reports (SPEC section 8).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Outcome {
+    /// Every cell was FullyObserved before the time limit.
+    pub completed: bool,
+    /// The coverage time when completed, else the time limit.
+    pub time: Time,
+    /// Commands that started an action.
+    pub decisions: u64,
+    /// Commands that were rejected (SPEC section 3).
+    pub rejected: u64,
+    pub history: MoveHistory,
+    pub failures: Vec<Failure>,
+}
+
+/// A running scenario: a world, a policy, the clock and what has happened so far.
+pub struct Scenario<P> {
+    policy: P,
+    world: WorldState,
+    time: Time,
+    history: MoveHistory,
+    failures: Vec<Failure>,
+    plan: FailurePlan,
+    time_limit: Time,
+    stepping: Stepping,
+    decisions: u64,
+    rejected: u64,
+}
+
+impl<P: Policy> Scenario<P> {
+    /// Deploys the drones (they observe where they start) after checking the environment is
+    /// valid from the start and the configuration makes sense.
+    pub fn new(
+        env: Arc<Environment>,
+        policy: P,
+        config: &ScenarioConfig,
+    ) -> Result<Scenario<P>, ScenarioError> {
+        let start = config
+            .start
+            .unwrap_or_else(|| env.footprint().default_start());
+        env.validate(start)?;
+        if config.drones == 0 {
+            return Err(ScenarioError::NoDrones);
+        }
+        if !(0.0..=1.0).contains(&config.dropout) {
+            return Err(ScenarioError::BadDropout(config.dropout));
+        }
+        if let Some(f) = config
+            .scheduled_failures
+            .iter()
+            .find(|f| f.drone.0 == 0 || f.drone.0 > config.drones)
+        {
+            return Err(ScenarioError::UnknownDrone(f.drone.0, config.drones));
+        }
+        Ok(Scenario {
+            policy,
+            world: WorldState::new(env, start, config.drones),
+            time: 0,
+            history: Vec::new(),
+            failures: Vec::new(),
+            plan: FailurePlan::new(
+                config.scheduled_failures.clone(),
+                config.dropout,
+                config.seed,
+            ),
+            time_limit: config.time_limit,
+            stepping: config.stepping,
+            decisions: 0,
+            rejected: 0,
+        })
+    }
+
+    pub fn time(&self) -> Time {
+        self.time
+    }
+    pub fn world(&self) -> &WorldState {
+        &self.world
+    }
+    pub fn history(&self) -> &MoveHistory {
+        &self.history
+    }
+    pub fn failures(&self) -> &[Failure] {
+        &self.failures
+    }
+    pub fn policy(&self) -> &P {
+        &self.policy
+    }
+    /// Complete, or out of time.
+    pub fn is_over(&self) -> bool {
+        self.world.is_complete() || self.time >= self.time_limit
+    }
+
+    /// Runs one visited time step, then skips the steps in which nothing can change.
+    /// Does nothing once the scenario is over.
+    pub fn advance(&mut self) {
+        if self.is_over() {
+            return;
+        }
+        let t = self.time;
+        let failed = self
+            .plan
+            .apply(t, &mut self.world, self.time_limit, &mut self.failures);
+        let ask = match self.stepping {
+            Stepping::EveryStep => true,
+            Stepping::EventDriven => {
+                failed
+                    || self.world.any_waiting()
+                    || self.policy.wake_time(t).is_some_and(|w| w <= t)
+            }
+        };
+        let actions = if ask {
+            self.policy.next_move(&self.world.view(t))
+        } else {
+            NextActions::new()
+        };
+        let count = self.world.update_state(&actions);
+        self.decisions += u64::from(count.accepted);
+        self.rejected += u64::from(count.rejected);
+        if !actions.is_empty() {
+            self.history.push(HistoryEntry {
+                t,
+                commands: actions,
+            });
+        }
+        self.time = t + 1;
+        if self.stepping == Stepping::EventDriven && !self.is_over() {
+            self.skip_quiet_steps();
+        }
+    }
+
+    /// Jumps to the next step in which something can happen.
+    fn skip_quiet_steps(&mut self) {
+        let now = self.time;
+        let Some(steps) = self.world.steps_to_next_completion() else {
+            return;
+        };
+        // The step starting at `now + steps - 1` completes the soonest action.
+        let mut target = now + Time::from(steps) - 1;
+        if let Some(f) = self.plan.next_time(now, &self.world, self.time_limit) {
+            target = target.min(f);
+        }
+        if let Some(w) = self.policy.wake_time(now) {
+            target = target.min(w.max(now));
+        }
+        target = target.min(self.time_limit);
+        if target > now {
+            self.world.skip((target - now) as u32);
+            self.time = target;
+        }
+    }
+
+    /// Steps until the scenario is complete or out of time.
+    pub fn run_to_end(&mut self) {
+        while !self.is_over() {
+            self.advance();
+        }
+    }
+
+    /// Ends the scenario: how it went, and the policy to carry into the next one
+    /// (see [`crate::policy::PersistentPolicy`]).
+    pub fn finish(self) -> (Outcome, P) {
+        let outcome = Outcome {
+            completed: self.world.is_complete(),
+            time: self.time,
+            decisions: self.decisions,
+            rejected: self.rejected,
+            history: self.history,
+            failures: self.failures,
+        };
+        (outcome, self.policy)
+    }
+
+    /// Runs to completion or the time limit.
+    pub fn run(mut self) -> (Outcome, P) {
+        self.run_to_end();
+        self.finish()
+    }
+}
