@@ -112,3 +112,52 @@ pub enum ReadError {
     #[error("environment file {path}: {error}")]
     Parse { path: String, error: EnvFileError },
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn crlf_trailing_spaces_and_trailing_empty_lines_mean_nothing() {
+        let plain = parse("HL\nL").unwrap();
+        assert_eq!(parse("HL  \r\nL\r\n\r\n\n").unwrap(), plain);
+        assert_eq!(parse("HL\nL   \n   \n").unwrap(), plain);
+    }
+
+    #[test]
+    fn line_k_holds_y_equals_k() {
+        let env = parse("H\nLL\n").unwrap();
+        assert_eq!(env.patch((0, 0)), Some(Patch(DetailReq::Close)));
+        assert_eq!(env.patch((1, 1)), Some(Patch(DetailReq::Far)));
+        assert_eq!(env.patch((1, 0)), None);
+    }
+
+    #[test]
+    fn a_bad_character_is_named_with_its_line_and_column() {
+        assert_eq!(
+            parse("LL\nL\tH\n"),
+            Err(EnvFileError::BadCharacter {
+                line: 2,
+                column: 2,
+                found: '\t'
+            })
+        );
+        assert_eq!(parse(""), Err(EnvFileError::Empty));
+        assert_eq!(parse("  \n \n"), Err(EnvFileError::NoCells));
+    }
+
+    #[test]
+    fn writing_shifts_an_environment_to_minimum_zero() {
+        let env = parse("\n  H\n   L\n").unwrap();
+        assert_eq!(env.grid().origin(), (2, 1));
+        assert_eq!(write(&env), "H\n L\n");
+    }
+
+    #[test]
+    fn empty_rows_inside_the_map_survive_the_round_trip() {
+        let text = "HL\n\n L\n";
+        let env = parse(text).unwrap();
+        assert_eq!(write(&env), text);
+        assert_eq!(parse(&write(&env)).unwrap(), env);
+    }
+}

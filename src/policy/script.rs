@@ -121,3 +121,30 @@ impl PersistentPolicy for ScriptPolicy {
         self.queues = self.script.clone();
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tokens_take_an_optional_drone_and_repeat_count() {
+        let s = ScriptPolicy::parse("E*3, 2:ne\n# a comment 3:N\n2:Up", 2).unwrap();
+        assert_eq!(s.remaining(), 5);
+        assert_eq!(
+            s.queues[1],
+            [
+                Action::MoveIntercardinal(crate::world::IntercardinalDir::NE),
+                Action::MoveVertical(crate::world::VerticalDir::Ascend)
+            ]
+        );
+    }
+
+    #[test]
+    fn a_bad_token_is_named_with_its_position() {
+        let e = ScriptPolicy::parse("1:E 1:Jump", 1).unwrap_err();
+        assert_eq!((e.index, e.token.as_str()), (2, "1:Jump"));
+        assert!(ScriptPolicy::parse("x:E", 1).is_err());
+        assert!(ScriptPolicy::parse("0:E", 1).is_err());
+        assert!(ScriptPolicy::parse("E*many", 1).is_err());
+    }
+}

@@ -95,7 +95,7 @@ mod tests {
         // Guards cross-version reproducibility: if this changes, every replay changes.
         assert_eq!(seeded(0, Stream::Dropout).next_u64(), PINNED_FIRST_DRAW);
     }
-    const PINNED_FIRST_DRAW: u64 = 0;
+    const PINNED_FIRST_DRAW: u64 = 14_557_467_404_244_061_995;
 
     #[test]
     fn bernoulli_extremes() {
