@@ -67,7 +67,7 @@ pub fn main() -> i32 {
     match result {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("oprc: {}", one_line(&format!("{e:#}")));
+            report(&e);
             1
         }
     }
@@ -89,17 +89,39 @@ fn usage_error(e: clap::Error) -> i32 {
             }
         }
         _ => {
+            // clap's message is its first paragraph (a missing argument is named on the
+            // lines after "were not provided:"); usage and tips follow a blank line.
             let rendered = e.render().to_string();
-            let first = rendered.lines().next().unwrap_or("invalid arguments");
-            let first = first.strip_prefix("error: ").unwrap_or(first);
-            eprintln!("oprc: {first} (see 'oprc --help')");
+            let message: Vec<&str> = rendered
+                .lines()
+                .take_while(|l| !l.trim().is_empty())
+                .map(str::trim)
+                .collect();
+            let message = message.join(" ");
+            let message = message.strip_prefix("error: ").unwrap_or(&message);
+            eprintln!("oprc: {message} (see 'oprc --help')");
             2
         }
     }
 }
 
-fn one_line(message: &str) -> String {
-    message.split_whitespace().collect::<Vec<_>>().join(" ")
+/// Prints an error and its causes as one line on stderr. A cause whose text its wrapper
+/// already shows is left out, so no message appears twice.
+pub(crate) fn report(e: &anyhow::Error) {
+    let mut line = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if !line.contains(&text) {
+            if !line.is_empty() {
+                line.push_str(": ");
+            }
+            line.push_str(&text);
+        }
+    }
+    eprintln!(
+        "oprc: {}",
+        line.split_whitespace().collect::<Vec<_>>().join(" ")
+    );
 }
 
 /// Prints to stdout; a closed pipe (`oprc … | head`) is not an error.

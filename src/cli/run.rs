@@ -12,7 +12,8 @@ use crate::formats::replay::{self, Replay};
 use crate::formats::result_line::ResultLine;
 use crate::policy::{PolicyContext, PolicySpec, build, parse_param};
 use crate::world::{
-    DEFAULT_TIME_LIMIT, Drone, Failure, Position, Scenario, ScenarioConfig, Stepping, Time,
+    DEFAULT_TIME_LIMIT, Drone, Failure, Position, Scenario, ScenarioConfig, ScenarioError,
+    Stepping, Time,
 };
 
 #[derive(Args, Debug)]
@@ -139,8 +140,12 @@ pub fn run(args: RunArgs) -> anyhow::Result<i32> {
             seed: args.seed,
         },
     )?;
-    let scenario = Scenario::new(Arc::clone(&env), policy, &config)
-        .with_context(|| format!("environment file {}", args.env.display()))?;
+    let scenario = Scenario::new(Arc::clone(&env), policy, &config).map_err(|e| match e {
+        ScenarioError::Environment(_) => {
+            anyhow::Error::from(e).context(format!("environment file {}", args.env.display()))
+        }
+        _ => e.into(),
+    })?;
     let clock = Instant::now();
     let (outcome, _) = scenario.run();
     let wall_ms = clock.elapsed().as_secs_f64() * 1e3;

@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
+use anyhow::Context;
 use clap::Args;
 
 use crate::formats::replay;
@@ -15,6 +16,10 @@ pub struct VerifyArgs {
     /// Print only problems and the summary.
     #[arg(long, short)]
     quiet: bool,
+    /// Also run the recorded policy again with the recorded seed and options, and check that
+    /// it records the same replay, byte for byte.
+    #[arg(long)]
+    rerun: bool,
 }
 
 pub fn run(args: VerifyArgs) -> anyhow::Result<i32> {
@@ -24,7 +29,20 @@ pub fn run(args: VerifyArgs) -> anyhow::Result<i32> {
     for path in &args.replays {
         let checked = replay::read(path)
             .map_err(anyhow::Error::from)
-            .and_then(|r| Ok((r.verify()?, r.result)));
+            .and_then(|r| {
+                let check = || -> anyhow::Result<Vec<String>> {
+                    let mut problems = r.verify()?;
+                    if args.rerun && r.rerun()?.to_json() != r.to_json() {
+                        problems.push(format!(
+                            "running policy '{}' again with seed {} records a different replay",
+                            r.policy.name, r.seed
+                        ));
+                    }
+                    Ok(problems)
+                };
+                let problems = check().with_context(|| format!("replay {}", path.display()))?;
+                Ok((problems, r.result))
+            });
         match checked {
             Ok((problems, result)) if problems.is_empty() => {
                 ok += 1;
@@ -51,15 +69,18 @@ pub fn run(args: VerifyArgs) -> anyhow::Result<i32> {
             }
             Err(e) => {
                 unreadable += 1;
-                eprintln!("oprc: {e:#}");
+                super::report(&e);
             }
         }
     }
-    out.push_str(&format!(
+    // One replay's line says it all; several get a summary.
+    if args.replays.len() > 1 {
+        out.push_str(&format!(
         "verified {} replays: {ok} ok, {mismatched} mismatched, {unreadable} unreadable ({:.3} s)\n",
         args.replays.len(),
         clock.elapsed().as_secs_f64()
     ));
+    }
     super::emit(&out)?;
     Ok(if mismatched + unreadable == 0 { 0 } else { 1 })
 }

@@ -11,7 +11,7 @@ use thiserror::Error;
 
 use super::atomic::write_atomically;
 use super::env_file::{self, EnvFileError};
-use crate::policy::{HistoryPlayback, PolicySpec};
+use crate::policy::{HistoryPlayback, PolicyContext, PolicyError, PolicySpec, build};
 use crate::world::{
     Environment, Failure, MoveHistory, Outcome, Position, Scenario, ScenarioConfig, ScenarioError,
     Stepping, Time,
@@ -36,6 +36,10 @@ pub struct Replay {
     pub history: MoveHistory,
     pub failures: Vec<Failure>,
     pub result: ReplayResult,
+    /// The failures that were asked for (`--fail`), so the run can be repeated with its
+    /// policy; `failures` says which happened.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub scheduled_failures: Vec<Failure>,
     /// Counts for reports; checked by `verify` when present.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stats: Option<ReplayStats>,
@@ -64,11 +68,20 @@ pub enum ReplayError {
     #[error("field {path}: {message}")]
     Field { path: String, message: String },
     #[error("field environment: {0}")]
-    Environment(#[from] EnvFileError),
+    Environment(EnvFileError),
     #[error("{0}")]
     Invalid(String),
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
+}
+
+/// Why a recorded run could not be repeated.
+#[derive(Debug, Error)]
+pub enum RerunError {
+    #[error(transparent)]
+    Replay(#[from] ReplayError),
+    #[error(transparent)]
+    Policy(#[from] PolicyError),
 }
 
 /// A replay file that could not be read, with its path.
@@ -106,11 +119,41 @@ impl Replay {
                 completed: outcome.completed,
                 time: outcome.time,
             },
+            scheduled_failures: config.scheduled_failures.clone(),
             stats: Some(ReplayStats {
                 decisions: outcome.decisions,
                 rejected: outcome.rejected,
             }),
         }
+    }
+
+    /// The configuration the recorded run used.
+    pub fn config(&self) -> ScenarioConfig {
+        ScenarioConfig {
+            drones: self.drones,
+            start: Some(self.start),
+            seed: self.seed,
+            dropout: self.dropout,
+            scheduled_failures: self.scheduled_failures.clone(),
+            time_limit: self.time_limit,
+            stepping: Stepping::EventDriven,
+        }
+    }
+
+    /// Runs the recorded policy again, with the recorded seed and options, and records that
+    /// run: for a deterministic policy it equals this replay.
+    pub fn rerun(&self) -> Result<Replay, RerunError> {
+        let env = self.environment()?;
+        let config = self.config();
+        let ctx = PolicyContext {
+            drones: self.drones,
+            seed: self.seed,
+        };
+        let policy = build(&self.policy, &ctx)?;
+        let (outcome, _) = Scenario::new(Arc::new(env.clone()), policy, &config)
+            .map_err(ReplayError::from)?
+            .run();
+        Ok(Replay::record(&env, &config, self.policy.clone(), &outcome))
     }
 
     /// Reads replay JSON, refusing another format, a newer version and inconsistent fields.
@@ -132,10 +175,18 @@ impl Replay {
         match object.get("version").and_then(Value::as_u64) {
             Some(v) if v > VERSION => return Err(ReplayError::NewerVersion(v)),
             Some(v) if v >= 1 => {}
-            _ => {
+            Some(_) => {
                 return Err(ReplayError::Field {
                     path: "version".into(),
                     message: format!("must be an integer from 1 to {VERSION}"),
+                });
+            }
+            None => {
+                return Err(ReplayError::Field {
+                    path: "version".into(),
+                    message: format!(
+                        "missing or not an integer (this oprc writes \"version\": {VERSION})"
+                    ),
                 });
             }
         }
@@ -151,6 +202,10 @@ impl Replay {
     /// Consistency a reader can check without simulating.
     fn check(&self) -> Result<(), ReplayError> {
         let invalid = |m: String| Err(ReplayError::Invalid(m));
+        let env = self.environment()?;
+        if let Err(e) = env.validate(self.start) {
+            return invalid(format!("fields environment and start: {e}"));
+        }
         if self.drones == 0 {
             return invalid("field drones: a scenario needs at least one drone".into());
         }
@@ -231,20 +286,18 @@ impl Replay {
 
     /// The environment the replay ran on.
     pub fn environment(&self) -> Result<Environment, ReplayError> {
-        Ok(env_file::parse(&self.environment)?)
+        env_file::parse(&self.environment).map_err(ReplayError::Environment)
     }
 
     /// Re-runs the recorded decisions and failures through the rules.
     pub fn resimulate(&self, stepping: Stepping) -> Result<Resimulation, ReplayError> {
         let env = Arc::new(self.environment()?);
+        // The recorded failures replace the random draws and the schedule.
         let config = ScenarioConfig {
-            drones: self.drones,
-            start: Some(self.start),
-            seed: self.seed,
             dropout: 0.0,
             scheduled_failures: self.failures.clone(),
-            time_limit: self.time_limit,
             stepping,
+            ..self.config()
         };
         let playback = HistoryPlayback::new(self.history.clone());
         let (outcome, playback) = Scenario::new(env, playback, &config)?.run();
