@@ -52,7 +52,7 @@ fn the_same_seed_gives_the_same_replay_bytes_event_driven_or_step_by_step() {
         "--dropout",
         "0.002",
         "--fail",
-        "2@400",
+        "2@20",
         "--time-limit",
         "20000",
     ];
