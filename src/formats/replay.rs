@@ -105,9 +105,14 @@ impl Replay {
             format: FORMAT.to_string(),
             version: VERSION,
             environment: env_file::write(env),
-            start: config
-                .start
-                .unwrap_or_else(|| env.footprint().default_start()),
+            // The environment text is shifted to minimum 0 (SPEC 1.1), so the start is too.
+            start: {
+                let (x, y) = config
+                    .start
+                    .unwrap_or_else(|| env.footprint().default_start());
+                let (x0, y0) = env.grid().origin();
+                (x - x0, y - y0)
+            },
             drones: config.drones,
             policy,
             seed: config.seed,
