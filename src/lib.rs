@@ -7,5 +7,6 @@
 
 pub mod cli;
 pub mod formats;
+pub mod generate;
 pub mod policy;
 pub mod world;

@@ -2,6 +2,7 @@
 //! sentence on stderr with a non-zero exit code.
 
 mod demo;
+mod generate;
 mod run;
 mod text;
 mod verify;
@@ -29,6 +30,8 @@ struct Cli {
 enum Command {
     /// Run one scenario and print its result.
     Run(run::RunArgs),
+    /// Write environments drawn from a generator spec, or describe datasets (--stats).
+    Generate(generate::GenerateArgs),
     /// Re-simulate replays and check that their recorded results hold.
     Verify(verify::VerifyArgs),
     /// List the policies.
@@ -62,6 +65,7 @@ pub fn main() -> i32 {
         None => demo::run(),
         Some(Command::Run(args)) => run::run(args),
         Some(Command::Verify(args)) => verify::run(args),
+        Some(Command::Generate(args)) => generate::run(args),
         Some(Command::Policies { verbose }) => policies(verbose),
     };
     match result {

@@ -13,6 +13,7 @@ use rand_chacha::rand_core::{Rng, SeedableRng};
 pub enum Stream {
     Dropout = 1,
     Policy = 2,
+    Generator = 3,
 }
 
 /// The generator for `stream` of `seed`.
@@ -22,6 +23,23 @@ pub fn seeded(seed: u64, stream: Stream) -> ChaCha8Rng {
     let mut rng = ChaCha8Rng::from_seed(key);
     rng.set_stream(stream as u64);
     rng
+}
+
+/// The generator for item `index` of `stream` of `seed`: one per generated map, so each map
+/// depends only on the seed and its index, not on which thread made it or in what order.
+pub fn seeded_item(seed: u64, stream: Stream, index: u64) -> ChaCha8Rng {
+    let mut key = [0u8; 32];
+    key[..8].copy_from_slice(&seed.to_le_bytes());
+    key[8..16].copy_from_slice(&index.to_le_bytes());
+    key[16] = 1; // distinct from `seeded`, whose key ends in zeros
+    let mut rng = ChaCha8Rng::from_seed(key);
+    rng.set_stream(stream as u64);
+    rng
+}
+
+/// A uniform float in [0, 1) with 53 random bits (exact on every machine).
+pub fn unit_float(rng: &mut impl Rng) -> f64 {
+    (rng.next_u64() >> 11) as f64 * (1.0 / 9_007_199_254_740_992.0)
 }
 
 /// A uniform integer in `0..n` (Lemire's multiply-and-reject method). `n` must be positive.
