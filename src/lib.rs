@@ -5,8 +5,10 @@
 //! Data flows one way: [`world::Environment`] → [`world::Scenario`] (a [`policy::Policy`]
 //! decides, the rules step) → [`formats::replay::Replay`]. See `ARCHITECTURE.md`.
 
+pub mod bound;
 pub mod cli;
 pub mod formats;
 pub mod generate;
+pub mod planning;
 pub mod policy;
 pub mod world;

@@ -8,6 +8,7 @@ use anyhow::{Context, bail};
 use clap::Args;
 
 use crate::formats::env_file;
+use crate::bound::lower_bound;
 use crate::formats::replay::{self, Replay};
 use crate::formats::result_line::ResultLine;
 use crate::policy::{PolicyContext, PolicySpec, build, parse_param};
@@ -146,6 +147,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<i32> {
         }
         _ => e.into(),
     })?;
+    let start = scenario.world().ensemble()[0].1.position().ground;
     let clock = Instant::now();
     let (outcome, _) = scenario.run();
     let wall_ms = clock.elapsed().as_secs_f64() * 1e3;
@@ -163,7 +165,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<i32> {
         dropout: args.dropout,
         completed: outcome.completed,
         time: outcome.time,
-        lower_bound: None,
+        lower_bound: Some(lower_bound(&env, start, args.drones).value()),
         cells: env.footprint().len(),
         decisions: outcome.decisions,
         rejected: outcome.rejected,

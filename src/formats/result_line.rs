@@ -15,7 +15,7 @@ pub struct ResultLine {
     pub completed: bool,
     /// Coverage time when completed, else the time the scenario stopped at.
     pub time: Time,
-    /// A lower bound on the coverage time; `null` until bounds are computed.
+    /// A lower bound on the coverage time (`crate::bound`); `null` when not computed.
     pub lower_bound: Option<Time>,
     pub cells: usize,
     /// Commands that started an action.

@@ -1,0 +1,81 @@
+//! Lower bounds on coverage time: no policy, however clever, can cover faster.
+//!
+//! The bound for N drones is the larger of two arguments.
+//!
+//! - **Distance.** A cell is covered no earlier than the first moment any drone could be where
+//!   it sees it closely enough: Low over it for a Close cell; Low over it or High over it or
+//!   one of its neighbours for a Far cell. All drones start together at Low over the start, so
+//!   that moment is the shortest time from the start to such a position (Dijkstra over ground
+//!   cell × altitude). The coverage time is at least the latest such moment over all cells.
+//! - **Work.** Every action takes at least 10 steps, except Hover, which covers nothing
+//!   new. A Close cell is covered only by an action that ends Low over it, and such an action
+//!   covers that one cell. Any action covers at most 8 new cells: an Ascend adds the 8 cells
+//!   around one already seen, a High move at most 5, a Low move or Descend 1. So at least
+//!   `C + ⌈F / 8⌉` actions must complete, where C and F count the Close and Far cells not seen
+//!   at deployment; the N drones act in parallel, so one of them completes at least
+//!   `⌈(C + ⌈F / 8⌉) / N⌉` actions, taking 10 steps each.
+
+use crate::planning::DistanceField;
+use crate::world::{
+    Altitude, DetailReq, DronePosition, Environment, NEIGHBOR_OFFSETS, Patch, Position, Time,
+};
+
+/// The two bounds and the larger one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct LowerBound {
+    pub distance: Time,
+    pub work: Time,
+}
+
+impl LowerBound {
+    pub fn value(&self) -> Time {
+        self.distance.max(self.work)
+    }
+}
+
+/// A lower bound on the coverage time of `env` by `drones` drones deployed at `start`
+/// (which must be in bounds, with `env` connected from it).
+///
+/// ```
+/// use oprc::bound::lower_bound;
+/// use oprc::formats::env_file::parse;
+/// let env = parse("LLL\nLHL\nLLL").unwrap();
+/// let bound = lower_bound(&env, (0, 0), 1);
+/// // The far corner is seen no earlier than High over the centre: NE and Ascend, 24 steps,
+/// // which is the optimum (thesis section 3.1.1).
+/// assert_eq!(bound.distance, 24);
+/// assert_eq!(bound.work, 20); // the Close centre and ⌈7 / 8⌉ view of the Far cells
+/// ```
+pub fn lower_bound(env: &Environment, start: Position, drones: u32) -> LowerBound {
+    let footprint = env.footprint();
+    let at = |ground, altitude| DronePosition { ground, altitude };
+    let field = DistanceField::new(footprint, at(start, Altitude::Low), true);
+    let reach = |p: DronePosition| field.time_to(p).unwrap_or(Time::MAX);
+    let mut distance = 0;
+    let (mut close, mut far) = (0u64, 0u64);
+    for (pos, Patch(detail)) in env.patches() {
+        if pos == start {
+            continue; // seen from Low at deployment
+        }
+        let earliest = match detail {
+            DetailReq::Close => reach(at(pos, Altitude::Low)),
+            DetailReq::Far => std::iter::once((0, 0))
+                .chain(NEIGHBOR_OFFSETS)
+                .map(|(dx, dy)| reach(at((pos.0 + dx, pos.1 + dy), Altitude::High)))
+                .chain([reach(at(pos, Altitude::Low))])
+                .min()
+                .unwrap_or(Time::MAX),
+        };
+        distance = distance.max(earliest);
+        match detail {
+            DetailReq::Close => close += 1,
+            DetailReq::Far => far += 1,
+        }
+    }
+    let actions = close + far.div_ceil(8);
+    let per_drone = actions.div_ceil(u64::from(drones.max(1)));
+    LowerBound {
+        distance,
+        work: 10 * per_drone,
+    }
+}
