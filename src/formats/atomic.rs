@@ -1,5 +1,8 @@
 //! Writes a file so that a reader never sees it half written: a temporary file in the same
-//! folder, flushed to disk, then renamed over the target.
+//! folder, then renamed over the target. A process killed mid-write leaves either the old file
+//! or the new one, never a truncated one. There is no fsync: it would cost a disk flush per
+//! file (most of the time of writing a 10 000-map dataset) to guard against power loss, which
+//! is not what these files need.
 
 use std::io::Write;
 use std::path::Path;
@@ -26,7 +29,6 @@ pub fn write_atomically(path: &Path, contents: &[u8]) -> std::io::Result<()> {
             )
         })?;
     tmp.write_all(contents)?;
-    tmp.as_file().sync_all()?;
     tmp.persist(path).map_err(|e| e.error)?;
     Ok(())
 }
