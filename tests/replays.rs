@@ -165,3 +165,40 @@ fn replay_writes_replace_the_file_whole_and_leave_no_temporary_file() {
         .collect();
     assert_eq!(names, vec![std::ffi::OsString::from("r.json")]);
 }
+
+/// Waiting drones with nothing recorded to do are skipped over, so even the largest time limit
+/// re-simulates at once; absurd drone counts and time limits are refused, not allocated.
+#[test]
+fn idle_stretches_are_skipped_and_absurd_sizes_are_refused() {
+    let replay = |drones: u64, time_limit: u64| {
+        format!(
+            r#"{{"format":"oprc-replay","version":1,"environment":"LH\n","start":[0,0],"drones":{drones},
+            "policy":{{"name":"script","params":{{}}}},"seed":0,"dropout":0.0,"time_limit":{time_limit},
+            "history":[{{"t":5,"commands":[[1,{{"MoveCardinal":"East"}}]]}}],"failures":[],
+            "result":{{"completed":true,"time":15}}}}"#
+        )
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let check = |name: &str, text: String| {
+        let path = dir.path().join(name);
+        std::fs::write(&path, text).unwrap();
+        let out = Command::new(OPRC)
+            .arg("verify")
+            .arg(&path)
+            .output()
+            .unwrap();
+        (
+            out.status.success(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    let (ok, stderr) = check("ok.json", replay(2, 1_000_000_000));
+    assert!(ok, "{stderr}");
+    let (ok, stderr) = check("drones.json", replay(4_294_967_295, 100));
+    assert!(
+        !ok && stderr.contains("field drones: 4294967295"),
+        "{stderr}"
+    );
+    let (ok, stderr) = check("limit.json", replay(1, 1_000_000_001));
+    assert!(!ok && stderr.contains("field time_limit"), "{stderr}");
+}

@@ -7,14 +7,14 @@ use std::time::Instant;
 use anyhow::{Context, bail};
 use clap::Args;
 
-use crate::formats::env_file;
 use crate::bound::lower_bound;
+use crate::formats::env_file;
 use crate::formats::replay::{self, Replay};
 use crate::formats::result_line::ResultLine;
 use crate::policy::{PolicyContext, PolicySpec, build, parse_param};
 use crate::world::{
-    DEFAULT_TIME_LIMIT, Drone, Failure, Position, Scenario, ScenarioConfig, ScenarioError,
-    Stepping, Time,
+    DEFAULT_TIME_LIMIT, Drone, Failure, MAX_DRONES, MAX_TIME_LIMIT, Position, Scenario,
+    ScenarioConfig, ScenarioError, Stepping, Time,
 };
 
 #[derive(Args, Debug)]
@@ -34,7 +34,7 @@ pub struct RunArgs {
     #[arg(long, value_name = "FILE")]
     script_file: Option<PathBuf>,
     /// Number of drones.
-    #[arg(long, short, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    #[arg(long, short, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_DRONES)))]
     drones: u32,
     /// Seed of every random draw (dropout, random policies).
     #[arg(long, default_value_t = 0)]
@@ -49,7 +49,8 @@ pub struct RunArgs {
     #[arg(long, value_name = "X,Y", value_parser = parse_position)]
     start: Option<Position>,
     /// Stop an incomplete scenario at this time.
-    #[arg(long, default_value_t = DEFAULT_TIME_LIMIT, value_name = "T")]
+    #[arg(long, default_value_t = DEFAULT_TIME_LIMIT, value_name = "T",
+          value_parser = clap::value_parser!(u64).range(1..=MAX_TIME_LIMIT))]
     time_limit: Time,
     /// Write the replay to this file.
     #[arg(long, value_name = "FILE")]

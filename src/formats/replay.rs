@@ -13,8 +13,8 @@ use super::atomic::write_atomically;
 use super::env_file::{self, EnvFileError};
 use crate::policy::{HistoryPlayback, PolicyContext, PolicyError, PolicySpec, build};
 use crate::world::{
-    Environment, Failure, MoveHistory, Outcome, Position, Scenario, ScenarioConfig, ScenarioError,
-    Stepping, Time,
+    Environment, Failure, MAX_DRONES, MAX_TIME_LIMIT, MoveHistory, Outcome, Position, Scenario,
+    ScenarioConfig, ScenarioError, Stepping, Time,
 };
 
 pub const FORMAT: &str = "oprc-replay";
@@ -211,8 +211,17 @@ impl Replay {
         if let Err(e) = env.validate(self.start) {
             return invalid(format!("fields environment and start: {e}"));
         }
-        if self.drones == 0 {
-            return invalid("field drones: a scenario needs at least one drone".into());
+        if self.drones == 0 || self.drones > MAX_DRONES {
+            return invalid(format!(
+                "field drones: {} is not a number of drones (from 1 to {MAX_DRONES})",
+                self.drones
+            ));
+        }
+        if self.time_limit > MAX_TIME_LIMIT {
+            return invalid(format!(
+                "field time_limit: {} is more than the {MAX_TIME_LIMIT} a scenario may have",
+                self.time_limit
+            ));
         }
         if !(0.0..=1.0).contains(&self.dropout) {
             return invalid(format!(

@@ -32,6 +32,13 @@ pub trait Policy {
     fn wake_time(&self, _now: Time) -> Option<Time> {
         None
     }
+
+    /// Whether a waiting drone may get a command from this policy now. A policy that only acts
+    /// at its wake times (a recorded history) or has nothing left to say (a finished script)
+    /// returns false, and the engine then skips the steps in which drones merely wait.
+    fn acts_when_drones_wait(&self) -> bool {
+        true
+    }
 }
 
 /// A policy that carries what it learned from one scenario into the next (thesis section 2.3).
@@ -48,6 +55,9 @@ impl<P: Policy + ?Sized> Policy for Box<P> {
     fn wake_time(&self, now: Time) -> Option<Time> {
         (**self).wake_time(now)
     }
+    fn acts_when_drones_wait(&self) -> bool {
+        (**self).acts_when_drones_wait()
+    }
 }
 
 impl<P: Policy + ?Sized> Policy for &mut P {
@@ -56,5 +66,8 @@ impl<P: Policy + ?Sized> Policy for &mut P {
     }
     fn wake_time(&self, now: Time) -> Option<Time> {
         (**self).wake_time(now)
+    }
+    fn acts_when_drones_wait(&self) -> bool {
+        (**self).acts_when_drones_wait()
     }
 }

@@ -46,4 +46,9 @@ impl Policy for HistoryPlayback {
     fn wake_time(&self, _now: Time) -> Option<Time> {
         self.history.get(self.next).map(|e| e.t)
     }
+
+    /// A recorded command is given at its recorded time, never because a drone waits.
+    fn acts_when_drones_wait(&self) -> bool {
+        false
+    }
 }

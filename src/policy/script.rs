@@ -113,6 +113,10 @@ impl Policy for ScriptPolicy {
         }
         actions
     }
+
+    fn acts_when_drones_wait(&self) -> bool {
+        self.remaining() > 0
+    }
 }
 
 impl PersistentPolicy for ScriptPolicy {

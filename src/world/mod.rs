@@ -24,7 +24,7 @@ pub use environment::{
 };
 pub use knowledge::{EnvironmentInfo, PatchInfo};
 pub use scenario::{
-    DEFAULT_TIME_LIMIT, HistoryEntry, MoveHistory, Outcome, Scenario, ScenarioConfig,
-    ScenarioError, Stepping,
+    DEFAULT_TIME_LIMIT, HistoryEntry, MAX_DRONES, MAX_TIME_LIMIT, MoveHistory, Outcome, Scenario,
+    ScenarioConfig, ScenarioError, Stepping,
 };
 pub use world_state::{CommandCount, WorldState, WorldView, is_valid};

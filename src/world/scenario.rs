@@ -27,6 +27,14 @@ pub struct HistoryEntry {
     pub commands: NextActions,
 }
 
+/// Most drones a scenario may have: each costs memory up front, and a replay or flag asking for
+/// billions must get an error, not exhaust memory.
+pub const MAX_DRONES: u32 = 100_000;
+
+/// Longest time limit a scenario may have: far beyond any coverage time, and short enough that
+/// dropout's per-step draws up to it end in seconds.
+pub const MAX_TIME_LIMIT: Time = 1_000_000_000;
+
 /// Default time limit (SPEC section 3).
 pub const DEFAULT_TIME_LIMIT: Time = 100_000;
 
@@ -75,6 +83,10 @@ pub enum ScenarioError {
     Environment(#[from] EnvError),
     #[error("a scenario needs at least one drone")]
     NoDrones,
+    #[error("{0} drones is more than the {MAX_DRONES} a scenario may have")]
+    TooManyDrones(u32),
+    #[error("time limit {0} is more than the {MAX_TIME_LIMIT} a scenario may have")]
+    TimeLimitTooLarge(Time),
     #[error("dropout probability {0} is not within [0, 1]")]
     BadDropout(f64),
     #[error("a failure is scheduled for drone {0}, but the drones are numbered 1 to {1}")]
@@ -124,6 +136,12 @@ impl<P: Policy> Scenario<P> {
         env.validate(start)?;
         if config.drones == 0 {
             return Err(ScenarioError::NoDrones);
+        }
+        if config.drones > MAX_DRONES {
+            return Err(ScenarioError::TooManyDrones(config.drones));
+        }
+        if config.time_limit > MAX_TIME_LIMIT {
+            return Err(ScenarioError::TimeLimitTooLarge(config.time_limit));
         }
         if !(0.0..=1.0).contains(&config.dropout) {
             return Err(ScenarioError::BadDropout(config.dropout));
@@ -187,7 +205,7 @@ impl<P: Policy> Scenario<P> {
             Stepping::EveryStep => true,
             Stepping::EventDriven => {
                 failed
-                    || self.world.any_waiting()
+                    || (self.world.any_waiting() && self.policy.acts_when_drones_wait())
                     || self.policy.wake_time(t).is_some_and(|w| w <= t)
             }
         };
@@ -211,14 +229,18 @@ impl<P: Policy> Scenario<P> {
         }
     }
 
-    /// Jumps to the next step in which something can happen.
+    /// Jumps to the next step in which something can happen: an action completes, a failure
+    /// is due, or the policy is to be asked.
     fn skip_quiet_steps(&mut self) {
         let now = self.time;
-        let Some(steps) = self.world.steps_to_next_completion() else {
+        if self.world.any_waiting() && self.policy.acts_when_drones_wait() {
             return;
-        };
+        }
         // The step starting at `now + steps - 1` completes the soonest action.
-        let mut target = now + Time::from(steps) - 1;
+        let mut target = match self.world.steps_to_next_completion() {
+            Some(steps) => now + Time::from(steps) - 1,
+            None => self.time_limit,
+        };
         if let Some(f) = self.plan.next_time(now, &self.world, self.time_limit) {
             target = target.min(f);
         }
@@ -227,7 +249,7 @@ impl<P: Policy> Scenario<P> {
         }
         target = target.min(self.time_limit);
         if target > now {
-            self.world.skip((target - now) as u32);
+            self.world.skip(target - now);
             self.time = target;
         }
     }

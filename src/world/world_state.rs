@@ -105,16 +105,15 @@ impl WorldState {
     pub fn any_waiting(&self) -> bool {
         self.ensemble.iter().any(|(_, s)| s.is_unassigned())
     }
-    /// Steps until the next action completes, when no drone is waiting.
+    /// Steps until the soonest action in progress completes; `None` when no drone is acting.
     pub fn steps_to_next_completion(&self) -> Option<u32> {
-        let mut min = u32::MAX;
-        for (_, s) in &self.ensemble {
-            match *s {
-                DroneStatus::Acting(_, r, _) => min = min.min(r),
-                _ => return None,
-            }
-        }
-        (min != u32::MAX).then_some(min)
+        self.ensemble
+            .iter()
+            .filter_map(|(_, s)| match *s {
+                DroneStatus::Acting(_, r, _) => Some(r),
+                _ => None,
+            })
+            .min()
     }
 
     /// Fails `drone`: it abandons its action and leaves the ensemble. Refused (false) when it
@@ -185,13 +184,13 @@ impl WorldState {
         }
     }
 
-    /// Advances `steps` steps in which no drone waits and no action completes: only the
+    /// Advances `steps` steps in which no command is given and no action completes: only the
     /// counters move. The caller guarantees `steps < steps_to_next_completion()`.
-    pub(crate) fn skip(&mut self, steps: u32) {
+    pub(crate) fn skip(&mut self, steps: Time) {
         for (_, status) in self.ensemble.iter_mut() {
             if let DroneStatus::Acting(_, r, _) = status {
-                debug_assert!(*r > steps);
-                *r -= steps;
+                debug_assert!(Time::from(*r) > steps);
+                *r -= steps as u32; // less than r, which fits in u32
             }
         }
     }
