@@ -5,6 +5,7 @@
 //! Data flows one way: [`world::Environment`] → [`world::Scenario`] (a [`policy::Policy`]
 //! decides, the rules step) → [`formats::replay::Replay`]. See `ARCHITECTURE.md`.
 
+pub mod batch;
 pub mod bound;
 pub mod cli;
 pub mod formats;

@@ -1,9 +1,11 @@
 //! The `oprc` command line: parse, call the library, print. Errors reach the user as one
 //! sentence on stderr with a non-zero exit code.
 
+mod batch;
 mod demo;
 mod generate;
 mod run;
+mod summarize;
 mod text;
 mod verify;
 
@@ -32,6 +34,10 @@ enum Command {
     Run(run::RunArgs),
     /// Write environments drawn from a generator spec, or describe datasets (--stats).
     Generate(generate::GenerateArgs),
+    /// Run a policy over environments (files and folders), one JSON result line each.
+    Batch(batch::BatchArgs),
+    /// Summarize batch results (JSON Lines) per policy, drone count and dropout.
+    Summarize(summarize::SummarizeArgs),
     /// Re-simulate replays and check that their recorded results hold.
     Verify(verify::VerifyArgs),
     /// List the policies.
@@ -64,6 +70,8 @@ pub fn main() -> i32 {
     let result = match cli.command {
         None => demo::run(),
         Some(Command::Run(args)) => run::run(args),
+        Some(Command::Batch(args)) => batch::run(args),
+        Some(Command::Summarize(args)) => summarize::run(args),
         Some(Command::Verify(args)) => verify::run(args),
         Some(Command::Generate(args)) => generate::run(args),
         Some(Command::Policies { verbose }) => policies(verbose),

@@ -7,8 +7,8 @@ use std::time::Instant;
 use anyhow::{Context, bail};
 use clap::Args;
 
-use crate::formats::env_file;
 use crate::bound::lower_bound;
+use crate::formats::env_file;
 use crate::formats::replay::{self, Replay};
 use crate::formats::result_line::ResultLine;
 use crate::policy::{PolicyContext, PolicySpec, build, parse_param};
@@ -63,11 +63,11 @@ pub struct RunArgs {
     step_by_step: bool,
 }
 
-fn parse_param_arg(text: &str) -> Result<(String, serde_json::Value), String> {
+pub(super) fn parse_param_arg(text: &str) -> Result<(String, serde_json::Value), String> {
     parse_param(text).ok_or_else(|| "expected KEY=VALUE, e.g. seed=3".to_string())
 }
 
-fn parse_probability(text: &str) -> Result<f64, String> {
+pub(super) fn parse_probability(text: &str) -> Result<f64, String> {
     match text.parse::<f64>() {
         Ok(p) if (0.0..=1.0).contains(&p) => Ok(p),
         _ => Err("expected a probability from 0 to 1, e.g. 0.0005".to_string()),
@@ -160,6 +160,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<i32> {
     let line = ResultLine {
         env: args.env.display().to_string(),
         policy: spec.name.clone(),
+        params: spec.params.clone(),
         drones: args.drones,
         seed: args.seed,
         dropout: args.dropout,
@@ -172,6 +173,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<i32> {
         failures: outcome.failures.len(),
         wall_ms: (wall_ms * 1000.0).round() / 1000.0,
         replay: args.replay.as_ref().map(|p| p.display().to_string()),
+        error: None,
     };
     if args.json {
         super::emit(&format!("{}\n", serde_json::to_string(&line)?))?;

@@ -4,7 +4,7 @@
 //! file reads upside down compared with a North-up map. `H` is Close, `L` is Far, a space is
 //! out of bounds. Error messages count lines and columns from 1, as editors do.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use thiserror::Error;
 
@@ -103,6 +103,63 @@ pub fn read(path: &Path) -> Result<Environment, ReadError> {
         path: path.display().to_string(),
         error,
     })
+}
+
+/// The `.env` files that `paths` name: a file is taken as given, a folder is read
+/// recursively for files ending in `.env`, each folder's entries in byte order of their
+/// names, so the list is the same on every machine. A file named twice is listed once.
+pub fn find(paths: &[PathBuf]) -> Result<Vec<PathBuf>, FindError> {
+    let mut found = Vec::new();
+    for path in paths {
+        let meta = std::fs::metadata(path).map_err(|e| FindError {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        if meta.is_dir() {
+            let before = found.len();
+            find_in(path, &mut found)?;
+            if found.len() == before {
+                return Err(FindError {
+                    path: path.display().to_string(),
+                    message: "the folder holds no .env file".to_string(),
+                });
+            }
+        } else {
+            found.push(path.clone());
+        }
+    }
+    let mut seen = std::collections::HashSet::new();
+    found.retain(|p| seen.insert(p.clone()));
+    Ok(found)
+}
+
+fn find_in(dir: &Path, found: &mut Vec<PathBuf>) -> Result<(), FindError> {
+    let fail = |e: std::io::Error| FindError {
+        path: dir.display().to_string(),
+        message: e.to_string(),
+    };
+    let mut entries = std::fs::read_dir(dir)
+        .map_err(fail)?
+        .map(|e| e.map(|e| e.path()))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(fail)?;
+    entries.sort();
+    for entry in entries {
+        if entry.is_dir() {
+            find_in(&entry, found)?;
+        } else if entry.extension().is_some_and(|e| e == "env") {
+            found.push(entry);
+        }
+    }
+    Ok(())
+}
+
+/// A path given to [`find`] that cannot be listed.
+#[derive(Debug, Error)]
+#[error("cannot read {path}: {message}")]
+pub struct FindError {
+    pub path: String,
+    pub message: String,
 }
 
 #[derive(Debug, Error)]

@@ -1,14 +1,25 @@
-//! One scenario's result, shaped like a batch result line (SPEC section 8).
+//! One scenario's result, shaped like a batch result line (SPEC section 8), and the JSON Lines
+//! files that hold them: read back (for `--resume` and `summarize`) and appended to, one whole
+//! line at a time.
+
+use std::fs::{File, OpenOptions};
+use std::io::{Read, Seek, SeekFrom, Write};
+use std::path::Path;
 
 use serde::{Deserialize, Serialize};
+use thiserror::Error;
 
+use crate::policy::PolicyParams;
 use crate::world::Time;
 
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ResultLine {
-    /// The environment file as given.
+    /// The environment file as given or found.
     pub env: String,
     pub policy: String,
+    /// The policy's parameters; left out when there are none.
+    #[serde(default, skip_serializing_if = "PolicyParams::is_empty")]
+    pub params: PolicyParams,
     pub drones: u32,
     pub seed: u64,
     pub dropout: f64,
@@ -26,4 +37,130 @@ pub struct ResultLine {
     pub wall_ms: f64,
     /// The replay written for this scenario, if any.
     pub replay: Option<String>,
+    /// Why the scenario could not run or was stopped (an invalid environment, a policy that
+    /// panicked or made no progress); left out when it ran normally.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+}
+
+/// A line of a results file that is not a result line.
+#[derive(Debug, Error)]
+pub enum ResultsError {
+    #[error("cannot read results file {path}: {message}")]
+    Io { path: String, message: String },
+    #[error("results file {path}, line {line}: not a result line: {message}")]
+    BadLine {
+        path: String,
+        line: usize,
+        message: String,
+    },
+}
+
+/// Parses JSON Lines text into result lines; empty lines are skipped. The error gives the
+/// 1-based line number and serde's reason.
+///
+/// ```
+/// use oprc::formats::result_line::parse_lines;
+/// let text = r#"{"env":"a.env","policy":"random","drones":1,"seed":0,"dropout":0.0,"completed":true,"time":20,"lower_bound":20,"cells":2,"decisions":2,"rejected":0,"failures":0,"wall_ms":0.1,"replay":null}"#;
+/// assert_eq!(parse_lines(text).unwrap()[0].time, 20);
+/// assert_eq!(parse_lines("{}\n").unwrap_err().0, 1);
+/// ```
+pub fn parse_lines(text: &str) -> Result<Vec<ResultLine>, (usize, String)> {
+    let mut lines = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        lines.push(serde_json::from_str(line).map_err(|e| (i + 1, e.to_string()))?);
+    }
+    Ok(lines)
+}
+
+/// Reads a results file; every line must be a result line.
+pub fn read(path: &Path) -> Result<Vec<ResultLine>, ResultsError> {
+    let text = std::fs::read_to_string(path).map_err(|e| ResultsError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })?;
+    parse_lines(&text).map_err(|(line, message)| ResultsError::BadLine {
+        path: path.display().to_string(),
+        line,
+        message,
+    })
+}
+
+/// Reads the result lines of a batch output that may have been interrupted: a last line
+/// without its newline that does not parse is the remains of an interrupted write and is
+/// ignored; any other bad line is an error. A missing file holds nothing.
+pub fn read_finished(path: &Path) -> Result<Vec<ResultLine>, ResultsError> {
+    let text = match std::fs::read_to_string(path) {
+        Ok(text) => text,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(e) => {
+            return Err(ResultsError::Io {
+                path: path.display().to_string(),
+                message: e.to_string(),
+            });
+        }
+    };
+    let whole = match text.rfind('\n') {
+        Some(i)
+            if !text.ends_with('\n')
+                && serde_json::from_str::<ResultLine>(&text[i + 1..]).is_err() =>
+        {
+            &text[..=i]
+        }
+        None if serde_json::from_str::<ResultLine>(&text).is_err() => "",
+        _ => &text[..],
+    };
+    parse_lines(whole).map_err(|(line, message)| ResultsError::BadLine {
+        path: path.display().to_string(),
+        line,
+        message,
+    })
+}
+
+/// Opens a results file for appending whole lines. A last line cut off by an interrupted
+/// write is removed first (a complete last line that only lacks its newline gets one), so
+/// the next line starts on a line of its own.
+pub fn open_for_append(path: &Path) -> std::io::Result<File> {
+    let mut file = OpenOptions::new()
+        .read(true)
+        .append(true)
+        .create(true)
+        .open(path)?;
+    let len = file.metadata()?.len();
+    if len == 0 {
+        return Ok(file);
+    }
+    // Look back from the end for the last newline; lines are short, so read the tail.
+    let tail_len = len.min(1 << 20);
+    file.seek(SeekFrom::Start(len - tail_len))?;
+    let mut tail = Vec::with_capacity(tail_len as usize);
+    file.read_to_end(&mut tail)?;
+    if tail.last() == Some(&b'\n') {
+        return Ok(file);
+    }
+    let cut = tail.iter().rposition(|&b| b == b'\n').map(|i| i + 1);
+    let last = &tail[cut.unwrap_or(0)..];
+    if serde_json::from_slice::<ResultLine>(last).is_ok() {
+        file.write_all(b"\n")?;
+    } else {
+        match cut {
+            Some(i) => file.set_len(len - tail_len + i as u64)?,
+            None if tail_len == len => file.set_len(0)?,
+            // A partial line longer than the tail: not ours to cut.
+            None => file.write_all(b"\n")?,
+        }
+    }
+    Ok(file)
+}
+
+/// Appends one result as one whole line and flushes it, so a reader (or an interrupted
+/// batch) only ever sees complete lines.
+pub fn append(out: &mut impl Write, line: &ResultLine) -> std::io::Result<()> {
+    let mut text = serde_json::to_string(line).map_err(std::io::Error::other)?;
+    text.push('\n');
+    out.write_all(text.as_bytes())?;
+    out.flush()
 }

@@ -1,0 +1,229 @@
+//! Batch evaluation (SPEC sections 8 and 9): a policy over many environments, one result line
+//! per scenario, each scenario guarded so that a broken one becomes a failed line and the
+//! batch goes on.
+//!
+//! A scenario fails, with the reason in its line's `error`, when its environment cannot be
+//! read or is invalid, when its policy panics, or when it stalls: no new cell becomes
+//! FullyObserved for [`Settings::stall_limit`] steps of simulated time.
+//!
+//! This module runs scenarios and builds their lines and replays; reading the environment
+//! files and writing the results is the caller's (`formats`, the command line).
+
+mod guard;
+mod plan;
+pub mod plot;
+pub mod summary;
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use crate::bound::lower_bound;
+use crate::formats::replay::Replay;
+use crate::formats::result_line::ResultLine;
+use crate::policy::{PersistentPolicy, Policy, PolicyContext, PolicyError, PolicySpec, build};
+use crate::world::{Environment, Outcome, Scenario, ScenarioConfig, Time, WorldState};
+
+pub use guard::{catch, install_quiet_hook};
+pub use plan::{ScenarioKey, Shard, done};
+
+/// Default for [`Settings::stall_limit`].
+pub const DEFAULT_STALL_LIMIT: Time = 20_000;
+
+/// What every scenario of a batch shares.
+#[derive(Clone, Debug)]
+pub struct Settings {
+    pub policy: PolicySpec,
+    pub drones: u32,
+    pub dropout: f64,
+    pub time_limit: Time,
+    /// Stop a scenario, as failed, after this many steps without a new FullyObserved cell;
+    /// `None` never stops one early.
+    pub stall_limit: Option<Time>,
+    /// Record a replay of every scenario that ran.
+    pub record: bool,
+}
+
+impl Settings {
+    fn config(&self, seed: u64) -> ScenarioConfig {
+        ScenarioConfig {
+            drones: self.drones,
+            seed,
+            dropout: self.dropout,
+            time_limit: self.time_limit,
+            ..ScenarioConfig::default()
+        }
+    }
+
+    /// Builds the policy for one scenario (or one persistent sequence) with `seed`.
+    pub fn build_policy(&self, seed: u64) -> Result<Box<dyn PersistentPolicy>, PolicyError> {
+        build(
+            &self.policy,
+            &PolicyContext {
+                drones: self.drones,
+                seed,
+            },
+        )
+    }
+}
+
+/// An environment of a batch: its name as given or found, and its contents or why it could
+/// not be read.
+#[derive(Clone, Debug)]
+pub struct BatchEnv {
+    pub name: String,
+    pub env: Result<Arc<Environment>, String>,
+}
+
+/// One scenario's result line, and its replay when recorded.
+#[derive(Clone, Debug)]
+pub struct Evaluation {
+    pub line: ResultLine,
+    pub replay: Option<Replay>,
+}
+
+/// Runs one scenario with a policy of its own.
+pub fn evaluate(env: &BatchEnv, seed: u64, settings: &Settings) -> Evaluation {
+    let mut policy = None;
+    evaluate_with(env, seed, settings, &mut policy, false)
+}
+
+/// Runs one persistent sequence (thesis section 2.3): the environments in the order given,
+/// the policy for each being the `cleanup` of the one before. A scenario that cannot start
+/// leaves the policy as it was; after a panic the policy's state is unknown, so the next
+/// scenario gets a newly built one. `each` receives every scenario's evaluation as it ends.
+pub fn evaluate_sequence(
+    envs: &[BatchEnv],
+    seed: u64,
+    settings: &Settings,
+    mut each: impl FnMut(Evaluation),
+) {
+    let mut policy = None;
+    for env in envs {
+        each(evaluate_with(env, seed, settings, &mut policy, true));
+    }
+}
+
+/// Runs one scenario with the policy in `carried` (cleaned up for this scenario when
+/// `persistent`), or a new one when there is none; leaves the policy in `carried` for the
+/// next scenario, or `None` after a panic.
+fn evaluate_with(
+    env: &BatchEnv,
+    seed: u64,
+    settings: &Settings,
+    carried: &mut Option<Box<dyn PersistentPolicy>>,
+    persistent: bool,
+) -> Evaluation {
+    let mut line = ResultLine {
+        env: env.name.clone(),
+        policy: settings.policy.name.clone(),
+        params: settings.policy.params.clone(),
+        drones: settings.drones,
+        seed,
+        dropout: settings.dropout,
+        ..ResultLine::default()
+    };
+    let fail = |mut line: ResultLine, error: String| Evaluation {
+        line: {
+            line.error = Some(error);
+            line
+        },
+        replay: None,
+    };
+    let environment = match &env.env {
+        Ok(e) => Arc::clone(e),
+        Err(why) => return fail(line, why.clone()),
+    };
+    line.cells = environment.footprint().len();
+    let config = settings.config(seed);
+    let start = environment.footprint().default_start();
+    if let Err(e) = environment.validate(start) {
+        return fail(line, e.to_string());
+    }
+    line.lower_bound = Some(lower_bound(&environment, start, settings.drones).value());
+
+    let mut policy = match carried.take() {
+        Some(mut policy) => {
+            if persistent {
+                let world = WorldState::new(Arc::clone(&environment), start, settings.drones);
+                let next = world.view(0);
+                if let Err(why) = catch(|| policy.cleanup(&next)) {
+                    return fail(line, format!("the policy panicked in cleanup: {why}"));
+                }
+            }
+            policy
+        }
+        None => match settings.build_policy(seed) {
+            Ok(p) => p,
+            Err(e) => return fail(line, e.to_string()),
+        },
+    };
+    let clock = Instant::now();
+    let simulated = catch(|| {
+        simulate(
+            Arc::clone(&environment),
+            &mut policy,
+            &config,
+            settings.stall_limit,
+        )
+    });
+    let wall_ms = clock.elapsed().as_secs_f64() * 1e3;
+    line.wall_ms = (wall_ms * 1000.0).round() / 1000.0;
+    let (outcome, stalled) = match simulated {
+        Ok(Ok(run)) => run,
+        Ok(Err(e)) => return fail(line, e.to_string()),
+        Err(why) => return fail(line, format!("the policy panicked: {why}")),
+    };
+    if persistent {
+        *carried = Some(policy);
+    }
+    line.completed = outcome.completed;
+    line.time = outcome.time;
+    line.decisions = outcome.decisions;
+    line.rejected = outcome.rejected;
+    line.failures = outcome.failures.len();
+    line.error = stalled;
+    let replay = settings.record.then(|| {
+        // A stalled scenario stopped before its time limit; recording the time it stopped
+        // at as the limit keeps the replay true to what ran (`oprc verify` accepts it).
+        let config = ScenarioConfig {
+            time_limit: outcome.time.min(config.time_limit),
+            ..config
+        };
+        Replay::record(&environment, &config, settings.policy.clone(), &outcome)
+    });
+    Evaluation { line, replay }
+}
+
+/// Runs a scenario to its end, or until it stalls: then the outcome is incomplete at the time
+/// it stopped, with the reason.
+fn simulate<P: Policy>(
+    env: Arc<Environment>,
+    policy: P,
+    config: &ScenarioConfig,
+    stall_limit: Option<Time>,
+) -> Result<(Outcome, Option<String>), crate::world::ScenarioError> {
+    let mut scenario = Scenario::new(env, policy, config)?;
+    let mut last_progress = (scenario.world().info().fully_observed_count(), 0);
+    let mut stalled = None;
+    while !scenario.is_over() {
+        scenario.advance();
+        let (covered, t) = (
+            scenario.world().info().fully_observed_count(),
+            scenario.time(),
+        );
+        if covered > last_progress.0 {
+            last_progress = (covered, t);
+        } else if let Some(limit) = stall_limit
+            && t - last_progress.1 >= limit
+            && !scenario.is_over()
+        {
+            stalled = Some(format!(
+                "no progress: no new cell covered from t = {} to t = {t} (stall limit {limit})",
+                last_progress.1
+            ));
+            break;
+        }
+    }
+    let (outcome, _) = scenario.finish();
+    Ok((outcome, stalled))
+}

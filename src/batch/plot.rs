@@ -1,0 +1,75 @@
+//! A box plot of coverage time / lower bound, one box per summary group, drawn as SVG text
+//! with plotters (its SVG backend only: no fonts or image codecs needed).
+
+use plotters::data::fitting_range;
+use plotters::prelude::*;
+
+use super::summary::GroupSummary;
+
+/// How a group is named on the plot's axis.
+fn label(group: &GroupSummary) -> String {
+    let mut label = format!(
+        "{}, {} drone{}",
+        group.policy,
+        group.drones,
+        if group.drones == 1 { "" } else { "s" }
+    );
+    if group.dropout > 0.0 {
+        label.push_str(&format!(", dropout {}", group.dropout));
+    }
+    label
+}
+
+/// The SVG document of the box plot; an error when no group has a completed scenario with a
+/// positive lower bound.
+pub fn ratio_box_plot(groups: &[GroupSummary]) -> Result<String, String> {
+    let plotted: Vec<(String, Quartiles)> = groups
+        .iter()
+        .filter(|g| !g.ratios.is_empty())
+        .map(|g| (label(g), Quartiles::new(&g.ratios)))
+        .collect();
+    if plotted.is_empty() {
+        return Err("no completed scenario with a lower bound to plot".to_string());
+    }
+    let labels: Vec<String> = plotted.iter().map(|(l, _)| l.clone()).collect();
+    let longest = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0) as u32;
+    let all: Vec<f64> = groups
+        .iter()
+        .flat_map(|g| g.ratios.iter().copied())
+        .collect();
+    let range = fitting_range(all.iter());
+    // The ratio is at least 1 for every valid bound; show 1 so the distance to it reads.
+    let (low, high) = (range.start.min(1.0) as f32, range.end as f32);
+    let pad = ((high - low) * 0.05).max(0.05);
+
+    let height = 120 + 40 * plotted.len() as u32;
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (900, height)).into_drawing_area();
+        let draw = || -> Result<(), Box<dyn std::error::Error + '_>> {
+            root.fill(&WHITE)?;
+            let mut chart = ChartBuilder::on(&root)
+                .margin(15)
+                .caption("coverage time / lower bound", ("sans-serif", 20))
+                .x_label_area_size(40)
+                .y_label_area_size(20 + 7 * longest)
+                .build_cartesian_2d((low - pad)..(high + pad), labels[..].into_segmented())?;
+            chart
+                .configure_mesh()
+                .x_desc("coverage time / lower bound")
+                .y_labels(labels.len())
+                .light_line_style(WHITE)
+                .draw()?;
+            chart.draw_series(plotted.iter().map(|(l, q)| {
+                Boxplot::new_horizontal(SegmentValue::CenterOf(l), q)
+                    .width(20)
+                    .whisker_width(0.5)
+                    .style(BLUE)
+            }))?;
+            root.present()?;
+            Ok(())
+        };
+        draw().map_err(|e| format!("cannot draw the plot: {e}"))?;
+    }
+    Ok(svg)
+}

@@ -1,0 +1,344 @@
+//! `oprc batch`: a policy over many environments, one JSON result line per scenario
+//! (SPEC sections 8 and 9).
+//!
+//! Lines are appended, one whole line and a flush at a time, as scenarios end, so they come
+//! in completion order and an interrupted batch keeps every line it finished. `--resume`
+//! skips the scenarios the output already holds; `oprc summarize` and `sort` do not care
+//! about the order.
+
+use std::collections::HashSet;
+use std::fs::File;
+use std::path::{Component, Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
+
+use anyhow::Context;
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+
+use super::run::{parse_param_arg, parse_probability};
+use crate::batch::{self, BatchEnv, DEFAULT_STALL_LIMIT, Evaluation, ScenarioKey, Settings, Shard};
+use crate::formats::result_line::{self, ResultLine};
+use crate::formats::{env_file, replay};
+use crate::policy::PolicySpec;
+use crate::world::{DEFAULT_TIME_LIMIT, Time};
+
+#[derive(Args, Debug)]
+pub struct BatchArgs {
+    /// Environment files (.env) and folders, read recursively for .env files in name order.
+    #[arg(required = true, value_name = "PATH")]
+    paths: Vec<PathBuf>,
+    /// Policy name (see `oprc policies`).
+    #[arg(long, short)]
+    policy: String,
+    /// A policy parameter; the value is JSON when it parses as JSON, else a string.
+    #[arg(long = "param", value_name = "KEY=VALUE", value_parser = parse_param_arg)]
+    params: Vec<(String, serde_json::Value)>,
+    /// Number of drones.
+    #[arg(long, short, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    drones: u32,
+    /// A seed (repeatable: every environment runs once per seed). Default 0.
+    #[arg(long = "seed", value_name = "S")]
+    seed: Vec<u64>,
+    /// A range of seeds, A..B meaning A to B - 1 (e.g. 0..8); combines with --seed.
+    #[arg(long, value_name = "A..B", value_parser = parse_seed_range)]
+    seeds: Option<std::ops::Range<u64>>,
+    /// Probability per time step that one drone fails (never the last one).
+    #[arg(long, default_value_t = 0.0, value_name = "P", value_parser = parse_probability)]
+    dropout: f64,
+    /// Stop an incomplete scenario at this time.
+    #[arg(long, default_value_t = DEFAULT_TIME_LIMIT, value_name = "T")]
+    time_limit: Time,
+    /// Stop a scenario as failed when no new cell is covered for this many time steps
+    /// (0: never).
+    #[arg(long, default_value_t = DEFAULT_STALL_LIMIT, value_name = "T")]
+    stall_limit: Time,
+    /// Run the environments in order as one sequence per seed, each scenario's policy being
+    /// the cleanup of the one before (thesis section 2.3); seeds then run in parallel.
+    #[arg(long)]
+    persistent: bool,
+    /// Append the result lines to this file (JSON Lines) instead of printing them.
+    #[arg(long, value_name = "FILE.jsonl")]
+    out: Option<PathBuf>,
+    /// Write one replay per scenario into this folder (named after the environment's path,
+    /// policy, drones and seed).
+    #[arg(long, value_name = "DIR")]
+    replays: Option<PathBuf>,
+    /// Scenarios run at once (default: one per core).
+    #[arg(long, short, value_name = "J", value_parser = clap::value_parser!(u32).range(1..))]
+    jobs: Option<u32>,
+    /// Run only shard I of N (I from 1): the scenarios numbered I-1, I-1+N, … of the sorted
+    /// list (in persistent mode: the seeds), e.g. --shard $SLURM_ARRAY_TASK_ID/8.
+    #[arg(long, value_name = "I/N")]
+    shard: Option<Shard>,
+    /// Skip the scenarios whose results --out already holds (same environment, policy,
+    /// parameters, drones, seed and dropout).
+    #[arg(long, requires = "out")]
+    resume: bool,
+}
+
+fn parse_seed_range(text: &str) -> Result<std::ops::Range<u64>, String> {
+    text.split_once("..")
+        .and_then(|(a, b)| Some(a.trim().parse().ok()?..b.trim().parse().ok()?))
+        .filter(|r| r.start < r.end)
+        .ok_or_else(|| "expected A..B with A < B, e.g. 0..8 (seeds 0 to 7)".to_string())
+}
+
+/// Where result lines go: one writer, one whole line at a time.
+enum Sink {
+    File(File),
+    Stdout,
+}
+
+/// The shared state of a running batch.
+struct Progress {
+    sink: Mutex<Sink>,
+    bar: ProgressBar,
+    /// Set when writing failed (or stdout closed): the remaining scenarios are not run.
+    stop: AtomicBool,
+    error: Mutex<Option<anyhow::Error>>,
+    failed: AtomicUsize,
+    written: AtomicUsize,
+    replays: Option<PathBuf>,
+}
+
+impl Progress {
+    /// Writes a finished scenario's replay and line.
+    fn record(&self, mut evaluation: Evaluation) {
+        if self.stop.load(Ordering::Relaxed) {
+            return;
+        }
+        if let Err(e) = self.try_record(&mut evaluation) {
+            self.stop.store(true, Ordering::Relaxed);
+            let broken_pipe = e
+                .downcast_ref::<std::io::Error>()
+                .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe);
+            if !broken_pipe {
+                self.error
+                    .lock()
+                    .unwrap_or_else(|p| p.into_inner())
+                    .get_or_insert(e);
+            }
+        }
+        self.bar.inc(1);
+    }
+
+    fn try_record(&self, evaluation: &mut Evaluation) -> anyhow::Result<()> {
+        let line = &mut evaluation.line;
+        if let (Some(dir), Some(recorded)) = (&self.replays, &evaluation.replay) {
+            let path = dir.join(replay_file_name(line));
+            replay::write(&path, recorded)
+                .with_context(|| format!("cannot write replay {}", path.display()))?;
+            line.replay = Some(path.display().to_string());
+        }
+        if line.error.is_some() {
+            self.failed.fetch_add(1, Ordering::Relaxed);
+        }
+        let mut sink = self.sink.lock().unwrap_or_else(|p| p.into_inner());
+        match &mut *sink {
+            Sink::File(file) => {
+                result_line::append(file, line).context("cannot append a result line")?
+            }
+            Sink::Stdout => result_line::append(&mut std::io::stdout().lock(), line)?,
+        }
+        self.written.fetch_add(1, Ordering::Relaxed);
+        Ok(())
+    }
+}
+
+/// A replay's file name: the environment's path with its folders joined by `__` (`..`
+/// becomes `up`), so maps of the same name in different folders do not collide, then the
+/// policy, drones and seed.
+fn replay_file_name(line: &ResultLine) -> String {
+    let path = Path::new(&line.env);
+    let mut parts: Vec<String> = path
+        .with_extension("")
+        .components()
+        .filter_map(|c| match c {
+            Component::Normal(s) => Some(s.to_string_lossy().into_owned()),
+            Component::ParentDir => Some("up".to_string()),
+            _ => None,
+        })
+        .collect();
+    if parts.is_empty() {
+        parts.push("env".to_string());
+    }
+    let safe = |s: &str| -> String {
+        s.chars()
+            .map(|c| {
+                if c.is_alphanumeric() || "-_.".contains(c) {
+                    c
+                } else {
+                    '_'
+                }
+            })
+            .collect()
+    };
+    format!(
+        "{}.{}.d{}.s{}.json",
+        safe(&parts.join("__")),
+        safe(&line.policy),
+        line.drones,
+        line.seed
+    )
+}
+
+fn load(path: &Path) -> BatchEnv {
+    BatchEnv {
+        name: path.display().to_string(),
+        env: env_file::read(path)
+            .map(Arc::new)
+            .map_err(|e| e.to_string()),
+    }
+}
+
+pub fn run(args: BatchArgs) -> anyhow::Result<i32> {
+    let paths = env_file::find(&args.paths)?;
+    let mut seeds: Vec<u64> = args.seed.clone();
+    seeds.extend(args.seeds.clone().unwrap_or(0..0));
+    if seeds.is_empty() {
+        seeds.push(0);
+    }
+    let mut seen = HashSet::new();
+    seeds.retain(|s| seen.insert(*s));
+
+    let mut spec = PolicySpec::named(&args.policy);
+    spec.params.extend(args.params.iter().cloned());
+    let settings = Settings {
+        policy: spec,
+        drones: args.drones,
+        dropout: args.dropout,
+        time_limit: args.time_limit,
+        stall_limit: (args.stall_limit > 0).then_some(args.stall_limit),
+        record: args.replays.is_some(),
+    };
+    // A policy that cannot be built fails every scenario alike: say so once, up front.
+    settings.build_policy(seeds[0])?;
+
+    let done: HashSet<ScenarioKey> = match (&args.out, args.resume) {
+        (Some(out), true) => batch::done(&result_line::read_finished(out)?),
+        _ => HashSet::new(),
+    };
+    let key = |path: &Path, seed: u64| {
+        ScenarioKey::new(
+            &path.display().to_string(),
+            &settings.policy,
+            settings.drones,
+            seed,
+            settings.dropout,
+        )
+    };
+    let shard = args.shard.unwrap_or(Shard::ALL);
+
+    if let Some(dir) = &args.replays {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("cannot create the replay folder {}", dir.display()))?;
+    }
+    let sink = match &args.out {
+        Some(out) => Sink::File(
+            result_line::open_for_append(out)
+                .with_context(|| format!("cannot open results file {}", out.display()))?,
+        ),
+        None => Sink::Stdout,
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.jobs.unwrap_or(0) as usize)
+        .build()?;
+    batch::install_quiet_hook();
+    let progress = |total: usize| Progress {
+        sink: Mutex::new(sink),
+        bar: ProgressBar::new(total as u64).with_style(
+            ProgressStyle::with_template("{bar:40} {pos}/{len} scenarios, {per_sec}, eta {eta}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        ),
+        stop: AtomicBool::new(false),
+        error: Mutex::new(None),
+        failed: AtomicUsize::new(0),
+        written: AtomicUsize::new(0),
+        replays: args.replays.clone(),
+    };
+
+    let clock = Instant::now();
+    let (progress, skipped) = if args.persistent {
+        // One sequence per seed; a sequence already complete in the output is skipped, a
+        // partial one runs again from its start (the policy must learn again) but writes
+        // only the lines that are missing.
+        let units: Vec<u64> = seeds
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| shard.holds(*k))
+            .map(|(_, &s)| s)
+            .collect();
+        let (todo, complete): (Vec<u64>, Vec<u64>) = units
+            .into_iter()
+            .partition(|&s| !paths.iter().all(|p| done.contains(&key(p, s))));
+        let missing: usize = todo
+            .iter()
+            .map(|&s| paths.iter().filter(|p| !done.contains(&key(p, s))).count())
+            .sum();
+        let progress = progress(missing);
+        let envs: Vec<BatchEnv> = paths.iter().map(|p| load(p)).collect();
+        pool.install(|| {
+            todo.par_iter().for_each(|&seed| {
+                batch::evaluate_sequence(&envs, seed, &settings, |evaluation| {
+                    let held = done.contains(&ScenarioKey::of(&evaluation.line));
+                    if !held {
+                        progress.record(evaluation);
+                    }
+                });
+            })
+        });
+        (
+            progress,
+            complete.len() * paths.len() + (todo.len() * paths.len() - missing),
+        )
+    } else {
+        let scenarios: Vec<(&PathBuf, u64)> = paths
+            .iter()
+            .flat_map(|p| seeds.iter().map(move |&s| (p, s)))
+            .enumerate()
+            .filter(|(k, _)| shard.holds(*k))
+            .map(|(_, scenario)| scenario)
+            .collect();
+        let in_shard = scenarios.len();
+        let todo: Vec<(&PathBuf, u64)> = scenarios
+            .into_iter()
+            .filter(|(p, s)| !done.contains(&key(p, *s)))
+            .collect();
+        let progress = progress(todo.len());
+        pool.install(|| {
+            todo.par_iter().for_each(|(path, seed)| {
+                if !progress.stop.load(Ordering::Relaxed) {
+                    progress.record(batch::evaluate(&load(path), *seed, &settings));
+                }
+            })
+        });
+        let skipped = in_shard - todo.len();
+        (progress, skipped)
+    };
+    progress.bar.finish_and_clear();
+    if let Some(e) = progress
+        .error
+        .lock()
+        .unwrap_or_else(|p| p.into_inner())
+        .take()
+    {
+        return Err(e);
+    }
+    let written = progress.written.load(Ordering::Relaxed);
+    let failed = progress.failed.load(Ordering::Relaxed);
+    if !progress.stop.load(Ordering::Relaxed) {
+        let mut summary = format!("oprc: batch: {written} scenarios run ({failed} failed)");
+        if skipped > 0 {
+            summary.push_str(&format!(", {skipped} already in the output"));
+        }
+        summary.push_str(&format!(" in {:.2} s", clock.elapsed().as_secs_f64()));
+        if let Some(out) = &args.out {
+            summary.push_str(&format!(", results in {}", out.display()));
+        }
+        eprintln!("{summary}");
+    }
+    Ok(0)
+}
