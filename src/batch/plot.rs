@@ -42,6 +42,11 @@ pub fn ratio_box_plot(groups: &[GroupSummary]) -> Result<String, String> {
     let (low, high) = (range.start.min(1.0) as f32, range.end as f32);
     let pad = ((high - low) * 0.05).max(0.05);
 
+    // plotters draws no axis label for a category axis of one value; name it above instead.
+    let caption = match &labels[..] {
+        [only] => format!("coverage time / lower bound: {only}"),
+        _ => "coverage time / lower bound".to_string(),
+    };
     let height = 120 + 40 * plotted.len() as u32;
     let mut svg = String::new();
     {
@@ -50,14 +55,20 @@ pub fn ratio_box_plot(groups: &[GroupSummary]) -> Result<String, String> {
             root.fill(&WHITE)?;
             let mut chart = ChartBuilder::on(&root)
                 .margin(15)
-                .caption("coverage time / lower bound", ("sans-serif", 20))
+                .caption(&caption, ("sans-serif", 26))
                 .x_label_area_size(40)
-                .y_label_area_size(20 + 7 * longest)
+                .y_label_area_size(20 + 9 * longest)
                 .build_cartesian_2d((low - pad)..(high + pad), labels[..].into_segmented())?;
             chart
                 .configure_mesh()
                 .x_desc("coverage time / lower bound")
-                .y_labels(labels.len())
+                .y_labels(labels.len() + 1)
+                .y_label_formatter(&|v| match v {
+                    SegmentValue::Exact(l) | SegmentValue::CenterOf(l) => l.to_string(),
+                    SegmentValue::Last => String::new(),
+                })
+                .label_style(("sans-serif", 16))
+                .axis_desc_style(("sans-serif", 16))
                 .light_line_style(WHITE)
                 .draw()?;
             chart.draw_series(plotted.iter().map(|(l, q)| {
