@@ -227,3 +227,49 @@ fn simulate<P: Policy>(
     let (outcome, _) = scenario.finish();
     Ok((outcome, stalled))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::formats::env_file::parse;
+    use crate::world::{NextActions, WorldView};
+
+    /// A policy that breaks at its third decision.
+    struct Breaks(u32);
+
+    impl Policy for Breaks {
+        fn next_move(&mut self, view: &WorldView<'_>) -> NextActions {
+            self.0 += 1;
+            assert!(self.0 < 3, "policy gave up at t = {}", view.time);
+            view.waiting_drones()
+                .map(|(d, _)| (d, crate::world::Action::Hover))
+                .collect()
+        }
+    }
+
+    #[test]
+    fn a_panicking_policy_is_caught_with_its_message_and_place() {
+        install_quiet_hook();
+        let env = Arc::new(parse("LLL\nLHL\nLLL\n").unwrap());
+        let caught = catch(|| simulate(env, Breaks(0), &ScenarioConfig::default(), None))
+            .map(|_| ())
+            .unwrap_err();
+        assert!(
+            caught.starts_with("policy gave up at t = 2 at src/batch/mod.rs:"),
+            "{caught}"
+        );
+    }
+
+    #[test]
+    fn a_policy_that_only_hovers_stalls_at_the_limit() {
+        let env = Arc::new(parse("LLL\nLHL\nLLL\n").unwrap());
+        let hover = crate::policy::ScriptPolicy::parse("1:Hover*1000", 1).unwrap();
+        let (outcome, stalled) =
+            simulate(env, hover, &ScenarioConfig::default(), Some(50)).unwrap();
+        assert_eq!((outcome.completed, outcome.time), (false, 50));
+        assert_eq!(
+            stalled.as_deref(),
+            Some("no progress: no new cell covered from t = 0 to t = 50 (stall limit 50)")
+        );
+    }
+}
