@@ -35,6 +35,11 @@ enum Command {
     /// Write environments drawn from a generator spec, or describe datasets (--stats).
     Generate(generate::GenerateArgs),
     /// Run a policy over environments (files and folders), one JSON result line each.
+    ///
+    /// Lines are appended as scenarios end, so they come in completion order (`oprc
+    /// summarize` and `sort` do not mind); an interrupted batch keeps every finished line and
+    /// `--resume` goes on from there. A map that is invalid, a policy that panics or stalls
+    /// gives a line with `"completed": false` and an `"error"`, and the batch goes on.
     Batch(batch::BatchArgs),
     /// Summarize batch results (JSON Lines) per policy, drone count and dropout.
     Summarize(summarize::SummarizeArgs),
