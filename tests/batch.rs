@@ -517,3 +517,28 @@ fn batch_refuses_bad_paths_and_policies_in_one_line() {
     let out = oprc(tmp.path(), &["batch", "empty", "--policy", "random"]);
     assert!(out.stderr.contains("holds no .env file"), "{}", out.stderr);
 }
+
+#[test]
+fn a_map_that_does_not_parse_is_a_failed_line_and_the_batch_goes_on() {
+    let tmp = maps();
+    std::fs::write(tmp.path().join("m/broken/typo.env"), "LLx\n").unwrap();
+    let out = ok(
+        tmp.path(),
+        &[
+            "batch", "m/broken", "m/13.env", "--policy", "random", "--out", "r.jsonl",
+        ],
+    );
+    let lines = by_env(&read(tmp.path().join("r.jsonl")));
+    assert_eq!(lines.len(), 3, "{lines:?}");
+    assert_eq!(
+        lines["m/broken/typo.env"]["error"],
+        "environment file m/broken/typo.env: line 1, column 3: unexpected character 'x' \
+         (expected 'H' for Close, 'L' for Far or a space for out of bounds)"
+    );
+    assert_eq!(lines["m/13.env"]["completed"], true);
+    assert!(
+        out.stderr.contains("3 scenarios run (2 failed)"),
+        "{}",
+        out.stderr
+    );
+}
