@@ -29,6 +29,13 @@ pub fn write_atomically(path: &Path, contents: &[u8]) -> std::io::Result<()> {
             )
         })?;
     tmp.write_all(contents)?;
+    // tempfile creates its files private (0600); the result is an ordinary file.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        tmp.as_file()
+            .set_permissions(std::fs::Permissions::from_mode(0o644))?;
+    }
     tmp.persist(path).map_err(|e| e.error)?;
     Ok(())
 }
