@@ -15,6 +15,10 @@
 //!   at deployment; the N drones act in parallel, so one of them completes at least
 //!   `⌈(C + ⌈F / 8⌉) / N⌉` actions, taking 10 steps each.
 
+mod exact;
+
+pub use exact::{ExactError, ExactOptimum, MAX_EXACT_CELLS, exact_optimum};
+
 use crate::planning::DistanceField;
 use crate::world::{
     Altitude, DetailReq, DronePosition, Environment, NEIGHBOR_OFFSETS, Patch, Position, Time,

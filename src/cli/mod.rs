@@ -1,6 +1,7 @@
 //! The `oprc` command line: parse, call the library, print. Errors reach the user as one
 //! sentence on stderr with a non-zero exit code.
 
+mod bound;
 mod demo;
 mod generate;
 mod run;
@@ -32,6 +33,8 @@ enum Command {
     Run(run::RunArgs),
     /// Write environments drawn from a generator spec, or describe datasets (--stats).
     Generate(generate::GenerateArgs),
+    /// Print a lower bound on coverage time; --exact adds the optimum for one drone.
+    Bound(bound::BoundArgs),
     /// Re-simulate replays and check that their recorded results hold.
     Verify(verify::VerifyArgs),
     /// List the policies.
@@ -65,6 +68,7 @@ pub fn main() -> i32 {
         None => demo::run(),
         Some(Command::Run(args)) => run::run(args),
         Some(Command::Verify(args)) => verify::run(args),
+        Some(Command::Bound(args)) => bound::run(args),
         Some(Command::Generate(args)) => generate::run(args),
         Some(Command::Policies { verbose }) => policies(verbose),
     };

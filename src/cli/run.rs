@@ -7,8 +7,8 @@ use std::time::Instant;
 use anyhow::{Context, bail};
 use clap::Args;
 
-use crate::formats::env_file;
 use crate::bound::lower_bound;
+use crate::formats::env_file;
 use crate::formats::replay::{self, Replay};
 use crate::formats::result_line::ResultLine;
 use crate::policy::{PolicyContext, PolicySpec, build, parse_param};
@@ -87,7 +87,7 @@ fn parse_failure(text: &str) -> Result<Failure, String> {
     }
 }
 
-fn parse_position(text: &str) -> Result<Position, String> {
+pub(super) fn parse_position(text: &str) -> Result<Position, String> {
     text.split_once(',')
         .and_then(|(x, y)| Some((x.trim().parse().ok()?, y.trim().parse().ok()?)))
         .ok_or_else(|| "expected X,Y, e.g. 0,0".to_string())

@@ -1,0 +1,258 @@
+//! The exact optimum coverage time of one drone that knows the true environment: A* search
+//! (<https://en.wikipedia.org/wiki/A*_search_algorithm>) over (drone position, covered set).
+//!
+//! With the map known, coverage is a pure routing question. A search state is the drone
+//! waiting for a command — its ground cell, its altitude and the set of cells FullyObserved so
+//! far (a bitset) — and an edge is one action, costing its duration. The covered set grows
+//! exactly as the rules say (SPEC sections 3–4): the start cell is covered at t = 0 from Low;
+//! completing an action that ends Low covers that cell; one that ends High covers the Far
+//! cells of the 3×3 block around it (a Close cell seen from High is only Classified, which a
+//! drone that knows the map does not need). Observations made while an action is under way
+//! are from its origin, which saw all of that already, so only completions matter. Hover is
+//! never explored: it costs time and changes nothing, and nobody else acts meanwhile.
+//!
+//! The heuristic is the larger of the two arguments of [`super::lower_bound`], taken from the
+//! current state: every uncovered cell still needs the drone at a position that covers it
+//! (the largest of those shortest times), and every action covers at most one Close cell or
+//! at most 8 Far cells, taking at least 10 steps. Both are consistent (an action of duration
+//! d lowers each by at most d: a cell it covers was within d, the others are within d plus
+//! their time from the new position; the count `C + ⌈F / 8⌉` drops by at most one), so the
+//! first goal state A* takes from its queue is optimal.
+
+use pathfinding::directed::astar::astar;
+use thiserror::Error;
+
+use crate::world::{
+    Action, Altitude, DetailReq, DronePosition, EnvError, Environment, Position, Time, is_valid,
+};
+
+/// The largest environment the search accepts. The covered set of up to this many cells and
+/// the drone's position share one `u64`; beyond it the number of covered sets (2^cells) makes
+/// the search too slow to be useful.
+pub const MAX_EXACT_CELLS: usize = 30;
+
+/// Bits of a search state that hold the drone's position (cell × altitude): 2 × 30 < 2^6.
+const NODE_BITS: u32 = 6;
+
+/// The fastest coverage of an environment by one drone, and how.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ExactOptimum {
+    /// The coverage time: the first t at which every cell is FullyObserved.
+    pub time: Time,
+    /// The actions of one optimal route, in order (empty when the start alone covers the map).
+    pub actions: Vec<Action>,
+}
+
+impl ExactOptimum {
+    /// The route as a `script` policy text for drone 1, e.g. `1:NE 1:Ascend`.
+    pub fn script(&self) -> String {
+        let tokens: Vec<String> = self.actions.iter().map(|a| format!("1:{a}")).collect();
+        tokens.join(" ")
+    }
+}
+
+/// Why the exact optimum cannot be computed.
+#[derive(Debug, Error, PartialEq, Eq)]
+pub enum ExactError {
+    #[error("the exact search handles maps up to {limit} cells; this one has {cells}")]
+    TooManyCells { limit: usize, cells: usize },
+    #[error(transparent)]
+    Environment(#[from] EnvError),
+}
+
+/// The exact optimum coverage time of `env` by one drone deployed Low at `start`, with an
+/// optimal action sequence.
+///
+/// ```
+/// use oprc::bound::exact_optimum;
+/// use oprc::formats::env_file::parse;
+/// // examples/14.env: the thesis's East, then NW, or as fast, North, then SE.
+/// let env = parse("HH\nH \n").unwrap();
+/// let best = exact_optimum(&env, (0, 0)).unwrap();
+/// assert_eq!(best.time, 24);
+/// assert_eq!(best.script(), "1:N 1:SE");
+/// ```
+pub fn exact_optimum(env: &Environment, start: Position) -> Result<ExactOptimum, ExactError> {
+    let footprint = env.footprint();
+    let cells = footprint.positions();
+    if cells.len() > MAX_EXACT_CELLS {
+        return Err(ExactError::TooManyCells {
+            limit: MAX_EXACT_CELLS,
+            cells: cells.len(),
+        });
+    }
+    // A disconnected map would make the search exhaust every state before giving up.
+    env.validate(start)?;
+    let routes = &Routes::new(env);
+    let start_node = routes.node(start, Altitude::Low);
+    let everything = (1u64 << cells.len()) - 1;
+    let initial = pack(routes.arrival[start_node], start_node);
+
+    let (states, time) = astar(
+        &initial,
+        |&state| {
+            let (covered, node) = unpack(state);
+            routes.edges[node]
+                .iter()
+                .map(move |&(_, next, cost)| (pack(covered | routes.arrival[next], next), cost))
+        },
+        |&state| routes.heuristic(state),
+        |&state| unpack(state).0 == everything,
+    )
+    .expect("a connected map can always be covered");
+    let actions = states
+        .windows(2)
+        .map(|pair| routes.action_between(pair[0], pair[1]))
+        .collect();
+    Ok(ExactOptimum { time, actions })
+}
+
+fn pack(covered: u64, node: usize) -> u64 {
+    (covered << NODE_BITS) | node as u64
+}
+
+fn unpack(state: u64) -> (u64, usize) {
+    (
+        state >> NODE_BITS,
+        (state & ((1 << NODE_BITS) - 1)) as usize,
+    )
+}
+
+/// The map as a small graph: a node is a cell (in footprint order) × altitude.
+struct Routes {
+    /// Per node: every action other than Hover that may start there, its destination, its cost.
+    edges: Vec<Vec<(Action, usize, Time)>>,
+    /// Per node: the cells that arriving there covers.
+    arrival: Vec<u64>,
+    /// Per node and cell: the least time from the node to a position that covers the cell.
+    cover_time: Vec<Vec<Time>>,
+    /// The Close cells.
+    close: u64,
+    /// The cells, in footprint order (by x, then y).
+    positions: Vec<Position>,
+    cells: usize,
+}
+
+impl Routes {
+    fn new(env: &Environment) -> Routes {
+        let footprint = env.footprint();
+        let cells = footprint.positions();
+        let n = cells.len();
+        let node_of = |p: Position, altitude| {
+            let cell = cells.binary_search(&p).ok()?;
+            Some(2 * cell + usize::from(altitude == Altitude::High))
+        };
+        let position_of = |node: usize| DronePosition {
+            ground: cells[node / 2],
+            altitude: if node % 2 == 0 {
+                Altitude::Low
+            } else {
+                Altitude::High
+            },
+        };
+        let detail = |cell: usize| env.patch(cells[cell]).map(|p| p.detail());
+        let close = (0..n)
+            .filter(|&c| detail(c) == Some(DetailReq::Close))
+            .fold(0, |set, c| set | 1 << c);
+
+        let mut edges = vec![Vec::new(); 2 * n];
+        let mut arrival = vec![0u64; 2 * n];
+        for (node, out) in edges.iter_mut().enumerate() {
+            let here = position_of(node);
+            for action in Action::ALL {
+                if action == Action::Hover || !is_valid(footprint, here, action) {
+                    continue;
+                }
+                let next = action.destination(here);
+                if let Some(to) = node_of(next.ground, next.altitude) {
+                    out.push((action, to, Time::from(action.duration())));
+                }
+            }
+            let (x, y) = here.ground;
+            arrival[node] = match here.altitude {
+                Altitude::Low => 1 << (node / 2),
+                Altitude::High => (-1..=1)
+                    .flat_map(|dy| (-1..=1).map(move |dx| (x + dx, y + dy)))
+                    .filter_map(|p| cells.binary_search(&p).ok())
+                    .filter(|&c| detail(c) == Some(DetailReq::Far))
+                    .fold(0, |set, c| set | 1 << c),
+            };
+        }
+
+        // All-pairs shortest times between nodes (Floyd–Warshall: at most 60 nodes).
+        let mut time = vec![vec![Time::MAX; 2 * n]; 2 * n];
+        for (node, out) in edges.iter().enumerate() {
+            time[node][node] = 0;
+            for &(_, to, cost) in out {
+                time[node][to] = time[node][to].min(cost);
+            }
+        }
+        for k in 0..2 * n {
+            for i in 0..2 * n {
+                for j in 0..2 * n {
+                    let via = time[i][k].saturating_add(time[k][j]);
+                    if via < time[i][j] {
+                        time[i][j] = via;
+                    }
+                }
+            }
+        }
+        let cover_time = (0..2 * n)
+            .map(|from| {
+                (0..n)
+                    .map(|cell| {
+                        (0..2 * n)
+                            .filter(|&m| arrival[m] & (1 << cell) != 0)
+                            .map(|m| time[from][m])
+                            .min()
+                            .unwrap_or(Time::MAX)
+                    })
+                    .collect()
+            })
+            .collect();
+        Routes {
+            edges,
+            arrival,
+            cover_time,
+            close,
+            positions: cells.to_vec(),
+            cells: n,
+        }
+    }
+
+    /// The node of the drone at `p` (which must be in bounds) and `altitude`.
+    fn node(&self, p: Position, altitude: Altitude) -> usize {
+        let cell = self
+            .positions
+            .binary_search(&p)
+            .expect("the validated start is in bounds");
+        2 * cell + usize::from(altitude == Altitude::High)
+    }
+
+    /// A time no route from `state` to full coverage can beat (see the module doc).
+    fn heuristic(&self, state: u64) -> Time {
+        let (covered, node) = unpack(state);
+        let uncovered = !covered & ((1u64 << self.cells) - 1);
+        let mut distance = 0;
+        let mut rest = uncovered;
+        while rest != 0 {
+            let cell = rest.trailing_zeros() as usize;
+            distance = distance.max(self.cover_time[node][cell]);
+            rest &= rest - 1;
+        }
+        let close = u64::from((uncovered & self.close).count_ones());
+        let far = u64::from((uncovered & !self.close).count_ones());
+        let work = 10 * (close + far.div_ceil(8));
+        distance.max(work)
+    }
+
+    /// The action that leads from one state to the next on the route A* found.
+    fn action_between(&self, from: u64, to: u64) -> Action {
+        let ((_, a), (_, b)) = (unpack(from), unpack(to));
+        self.edges[a]
+            .iter()
+            .find(|&&(_, next, _)| next == b)
+            .map(|&(action, _, _)| action)
+            .expect("consecutive states of a route are joined by an action")
+    }
+}

@@ -1,0 +1,311 @@
+//! Lower bounds and the exact optimum (issue 5, SPEC section 10): the thesis's optima, the
+//! optimal routes replayed through the real engine, bound ≤ optimum ≤ any run, and
+//! `oprc bound` on the command line.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::Arc;
+
+use oprc::bound::{ExactError, MAX_EXACT_CELLS, exact_optimum, lower_bound};
+use oprc::formats::env_file;
+use oprc::planning::ground_path;
+use oprc::policy::{PolicyContext, PolicySpec, build};
+use oprc::world::{
+    DetailReq, Environment, NEIGHBOR_OFFSETS, Patch, Position, Scenario, ScenarioConfig, Time,
+};
+use proptest::prelude::*;
+
+fn examples() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/datasets/oprc_env/examples")
+}
+
+fn example(name: &str) -> Environment {
+    env_file::read(&examples().join(name)).expect("example parses")
+}
+
+/// Coverage time of one drone deployed at `start` under policy `spec`; `None` if it does not
+/// complete by the default time limit.
+fn coverage_time(env: &Environment, start: Position, spec: &PolicySpec, seed: u64) -> Option<Time> {
+    let policy = build(spec, &PolicyContext { drones: 1, seed }).expect("policy builds");
+    let config = ScenarioConfig {
+        start: Some(start),
+        seed,
+        ..ScenarioConfig::default()
+    };
+    let (outcome, _) = Scenario::new(Arc::new(env.clone()), policy, &config)
+        .expect("valid scenario")
+        .run();
+    outcome.completed.then_some(outcome.time)
+}
+
+fn script(text: &str) -> PolicySpec {
+    let mut spec = PolicySpec::named("script");
+    spec.params.insert("script".into(), text.into());
+    spec
+}
+
+/// The optimum at `start`, checked against the engine: its route, run as a `script` policy,
+/// covers the map in exactly the optimal time.
+fn checked_optimum(env: &Environment, start: Position) -> Time {
+    let best = exact_optimum(env, start).expect("small connected map");
+    let replayed = coverage_time(env, start, &script(&best.script()), 0);
+    assert_eq!(
+        replayed,
+        Some(best.time),
+        "route {} in the engine",
+        best.script()
+    );
+    best.time
+}
+
+fn default_optimum(name: &str) -> Time {
+    let env = example(name);
+    checked_optimum(&env, env.footprint().default_start())
+}
+
+#[test]
+fn four_env_optimum_is_24_steps() {
+    assert_eq!(default_optimum("4.env"), 24);
+}
+
+#[test]
+fn thirteen_env_optimum_is_10_steps_by_ascending() {
+    assert_eq!(default_optimum("13.env"), 10);
+    let env = example("13.env");
+    let best = exact_optimum(&env, (0, 0)).unwrap();
+    assert_eq!(best.script(), "1:Ascend");
+}
+
+#[test]
+fn fourteen_env_optimum_is_24_steps() {
+    assert_eq!(default_optimum("14.env"), 24);
+}
+
+#[test]
+fn eleven_env_optimum_is_60_steps() {
+    assert_eq!(default_optimum("11.env"), 60);
+}
+
+#[test]
+fn a_one_cell_map_is_covered_at_deployment() {
+    let env = example("5.env");
+    let best = exact_optimum(&env, (0, 0)).unwrap();
+    assert_eq!((best.time, best.actions.len()), (0, 0));
+}
+
+#[test]
+fn large_and_disconnected_maps_are_refused() {
+    let strip = env_file::parse(&"L".repeat(MAX_EXACT_CELLS + 1)).unwrap();
+    assert_eq!(
+        exact_optimum(&strip, (0, 0)),
+        Err(ExactError::TooManyCells {
+            limit: MAX_EXACT_CELLS,
+            cells: MAX_EXACT_CELLS + 1
+        })
+    );
+    let apart = env_file::parse("L L").unwrap();
+    assert!(matches!(
+        exact_optimum(&apart, (0, 0)),
+        Err(ExactError::Environment(_))
+    ));
+}
+
+/// Every example map small enough: bound ≤ optimum, and the optimum ≤ scripted sweeps and
+/// random runs.
+#[test]
+fn bound_is_at_most_the_optimum_on_every_small_example() {
+    let mut checked = 0;
+    for entry in std::fs::read_dir(examples()).unwrap() {
+        let path = entry.unwrap().path();
+        let env = env_file::read(&path).unwrap();
+        let start = env.footprint().default_start();
+        if env.footprint().len() > 20 || env.validate(start).is_err() {
+            continue;
+        }
+        let optimum = checked_optimum(&env, start);
+        let bound = lower_bound(&env, start, 1).value();
+        assert!(
+            bound <= optimum,
+            "{}: bound {bound} > optimum {optimum}",
+            path.display()
+        );
+        for seed in 0..3 {
+            let random = coverage_time(&env, start, &PolicySpec::named("random"), seed);
+            if let Some(t) = random {
+                assert!(
+                    optimum <= t,
+                    "{}: random seed {seed} took {t} < {optimum}",
+                    path.display()
+                );
+            }
+        }
+        checked += 1;
+    }
+    assert!(checked >= 12, "only {checked} examples checked");
+}
+
+/// The thesis's hand-made routes (section 3.1) lie between the bound and the optimum.
+#[test]
+fn thesis_routes_lie_between_bound_and_optimum() {
+    for (name, route, time) in [
+        ("4.env", "1:N 1:N 1:E 1:S 1:S 1:E 1:N 1:N", 80),
+        ("4.env", "1:Ascend 1:NE 1:Descend", 34),
+        ("11.env", "1:E*6", 60),
+    ] {
+        let env = example(name);
+        let start = env.footprint().default_start();
+        assert_eq!(
+            coverage_time(&env, start, &script(route), 0),
+            Some(time),
+            "{name}: {route}"
+        );
+        assert!(lower_bound(&env, start, 1).value() <= time);
+        assert!(exact_optimum(&env, start).unwrap().time <= time);
+    }
+}
+
+/// A Low tour of every cell in footprint order, joined by shortest ground paths: a scripted
+/// run that always completes.
+fn low_tour(env: &Environment, start: Position) -> PolicySpec {
+    let mut at = start;
+    let mut tokens = Vec::new();
+    for &cell in env.footprint().positions() {
+        for action in ground_path(env.footprint(), at, cell).expect("connected") {
+            tokens.push(format!("1:{action}"));
+        }
+        at = cell;
+    }
+    script(&tokens.join(" "))
+}
+
+/// A connected map grown cell by cell: each new cell is a neighbour of an earlier one.
+fn arb_map() -> impl Strategy<Value = (Environment, Position)> {
+    (
+        any::<bool>(),
+        prop::collection::vec(
+            (any::<prop::sample::Index>(), 0..8usize, any::<bool>()),
+            0..12,
+        ),
+        any::<prop::sample::Index>(),
+    )
+        .prop_map(|(first_close, growth, start)| {
+            let detail = |close: bool| {
+                Patch(if close {
+                    DetailReq::Close
+                } else {
+                    DetailReq::Far
+                })
+            };
+            let mut cells: Vec<(Position, Patch)> = vec![((0, 0), detail(first_close))];
+            for (from, offset, close) in growth {
+                let (x, y) = from.get(&cells).0;
+                let (dx, dy) = NEIGHBOR_OFFSETS[offset];
+                let p = (x + dx, y + dy);
+                if cells.iter().all(|(q, _)| *q != p) {
+                    cells.push((p, detail(close)));
+                }
+            }
+            let start = start.get(&cells).0;
+            (Environment::from_patches(cells).unwrap(), start)
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 200,
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
+
+    /// bound(k drones) ≤ bound(1 drone) ≤ optimum = its route in the engine ≤ random runs.
+    #[test]
+    fn bound_optimum_and_runs_are_ordered((env, start) in arb_map()) {
+        let optimum = checked_optimum(&env, start);
+        let bound = lower_bound(&env, start, 1);
+        prop_assert!(bound.value() <= optimum, "bound {bound:?} > optimum {optimum}");
+        prop_assert!(lower_bound(&env, start, 3).value() <= bound.value());
+        for seed in 0..4 {
+            if let Some(t) = coverage_time(&env, start, &PolicySpec::named("random"), seed) {
+                prop_assert!(optimum <= t, "random seed {seed}: {t} < optimum {optimum}");
+            }
+        }
+        let toured = coverage_time(&env, start, &low_tour(&env, start), 0);
+        prop_assert!(toured.is_some_and(|t| optimum <= t), "Low tour {toured:?} < {optimum}");
+    }
+}
+
+fn oprc(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_oprc"))
+        .args(args)
+        .output()
+        .expect("oprc runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn example_arg(name: &str) -> String {
+    examples().join(name).display().to_string()
+}
+
+#[test]
+fn cli_prints_the_bound_and_the_exact_route() {
+    let four = example_arg("4.env");
+    let (code, stdout, stderr) = oprc(&["bound", &four, "--exact"]);
+    assert_eq!((code, stderr.as_str()), (0, ""));
+    assert_eq!(
+        stdout,
+        format!(
+            "{four}: lower bound 24 steps for 1 drone from (0, 0) (distance 24, work 20); 9 cells\n  \
+             exact optimum 24 steps: NE Ascend\n"
+        )
+    );
+    let (code, stdout, _) = oprc(&["bound", &four, "--drones", "3", "--start", "1,1", "--json"]);
+    assert_eq!(code, 0);
+    let value: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(
+        value,
+        serde_json::json!({"env": four, "drones": 3, "start": [1, 1], "cells": 9,
+            "lower_bound": {"distance": 10, "work": 10, "value": 10}, "exact": null})
+    );
+    let (_, stdout, _) = oprc(&["bound", &example_arg("14.env"), "--exact", "--json"]);
+    let value: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(value["exact"]["time"], 24);
+    assert_eq!(value["exact"]["actions"].as_array().unwrap().len(), 2);
+}
+
+#[test]
+fn cli_refuses_bad_input_with_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let apart = dir.path().join("apart.env");
+    std::fs::write(&apart, "L L\n").unwrap();
+    let apart = apart.display().to_string();
+    let big = example_arg("10.env");
+    let four = example_arg("4.env");
+    let cases: [(&[&str], i32, &str); 6] = [
+        (&["bound", &apart], 1, "not connected"),
+        (&["bound", &big, "--exact"], 1, "--exact handles maps up to"),
+        (&["bound", &four, "--drones", "0"], 2, "--drones"),
+        (&["bound", &four, "--start", "one,two"], 2, "expected X,Y"),
+        (&["bound", &four, "--start", "7,7"], 1, "out of bounds"),
+        (
+            &["bound", &four, "--exact", "--drones", "2"],
+            1,
+            "--exact is for one drone",
+        ),
+    ];
+    for (args, expected_code, needle) in cases {
+        let (code, stdout, stderr) = oprc(args);
+        assert_eq!(code, expected_code, "{args:?}: {stderr}");
+        assert_eq!(stdout, "", "{args:?}");
+        assert_eq!(stderr.lines().count(), 1, "{args:?}: {stderr}");
+        assert!(stderr.contains(needle), "{args:?}: {stderr}");
+    }
+    let (_, _, stderr) = oprc(&["bound", &big, "--exact"]);
+    assert_eq!(
+        stderr,
+        format!("oprc: --exact handles maps up to {MAX_EXACT_CELLS} cells; this one has 2304\n")
+    );
+}
