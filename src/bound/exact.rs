@@ -11,13 +11,22 @@
 //! are from its origin, which saw all of that already, so only completions matter. Hover is
 //! never explored: it costs time and changes nothing, and nobody else acts meanwhile.
 //!
-//! The heuristic is the larger of the two arguments of [`super::lower_bound`], taken from the
-//! current state: every uncovered cell still needs the drone at a position that covers it
-//! (the largest of those shortest times), and every action covers at most one Close cell or
-//! at most 8 Far cells, taking at least 10 steps. Both are consistent (an action of duration
-//! d lowers each by at most d: a cell it covers was within d, the others are within d plus
-//! their time from the new position; the count `C + ⌈F / 8⌉` drops by at most one), so the
-//! first goal state A* takes from its queue is optimal.
+//! The heuristic is the largest of three times no route from the current state can beat:
+//!
+//! - **one cell** (the distance argument of [`super::lower_bound`]): every uncovered cell still
+//!   needs the drone at a position that covers it, at least the shortest time to one away;
+//! - **two cells**: for every two uncovered cells a and b, the drone must cover both, one
+//!   first: at least the least time to cover a and then b, or b and then a, whichever is less;
+//! - **work** (the work argument): every action covers at most one Close cell or at most 8 Far
+//!   cells and takes at least 10 steps, so `10 · (C + ⌈F / 8⌉)` for C Close and F Far cells
+//!   uncovered.
+//!
+//! Each is consistent: an action of duration d from state s to s′ lowers it by at most d. A
+//! cell (or pair) the action leaves uncovered is reached from s through s′, so its time from
+//! s is at most d plus its time from s′; a cell the action covers was within d; for a pair of
+//! which the action covers one, the other is within d plus its one-cell time from s′; and the
+//! count `C + ⌈F / 8⌉` drops by at most one per action. The maximum of consistent heuristics
+//! is consistent, so the first goal state A* takes from its queue is optimal.
 
 use pathfinding::directed::astar::astar;
 use thiserror::Error;
@@ -26,12 +35,13 @@ use crate::world::{
     Action, Altitude, DetailReq, DronePosition, EnvError, Environment, Position, Time, is_valid,
 };
 
-/// The largest environment the search accepts. The covered set of up to this many cells and
-/// the drone's position share one `u64`; beyond it the number of covered sets (2^cells) makes
-/// the search too slow to be useful.
-pub const MAX_EXACT_CELLS: usize = 30;
+/// The largest environment the search accepts. The number of covered sets grows as 2^cells:
+/// on random maps of 24 cells the search takes at most a few seconds (release build), on 30
+/// cells up to a minute and gigabytes; all-Close maps are easier (`12.env`, 30 cells: 0.4 s).
+pub const MAX_EXACT_CELLS: usize = 24;
 
-/// Bits of a search state that hold the drone's position (cell × altitude): 2 × 30 < 2^6.
+/// Bits of a search state that hold the drone's position (cell × altitude, below 2^6); the
+/// covered set takes the bits above.
 const NODE_BITS: u32 = 6;
 
 /// The fastest coverage of an environment by one drone, and how.
@@ -126,6 +136,9 @@ struct Routes {
     arrival: Vec<u64>,
     /// Per node and cell: the least time from the node to a position that covers the cell.
     cover_time: Vec<Vec<Time>>,
+    /// Per node and ordered pair of cells `a * cells + b`: the least time from the node to
+    /// cover `a` and then `b` (zero more when one position covers both).
+    pair_time: Vec<Vec<Time>>,
     /// The Close cells.
     close: u64,
     /// The cells, in footprint order (by x, then y).
@@ -144,7 +157,7 @@ impl Routes {
         };
         let position_of = |node: usize| DronePosition {
             ground: cells[node / 2],
-            altitude: if node % 2 == 0 {
+            altitude: if node.is_multiple_of(2) {
                 Altitude::Low
             } else {
                 Altitude::High
@@ -197,7 +210,7 @@ impl Routes {
                 }
             }
         }
-        let cover_time = (0..2 * n)
+        let cover_time: Vec<Vec<Time>> = (0..2 * n)
             .map(|from| {
                 (0..n)
                     .map(|cell| {
@@ -210,10 +223,24 @@ impl Routes {
                     .collect()
             })
             .collect();
+        // Per node and ordered pair (a, b): the least time to cover a, then b.
+        let mut pair_time = vec![vec![Time::MAX; n * n]; 2 * n];
+        for (from, row) in pair_time.iter_mut().enumerate() {
+            for a in 0..n {
+                for b in 0..n {
+                    row[a * n + b] = (0..2 * n)
+                        .filter(|&m| arrival[m] & (1 << a) != 0)
+                        .map(|m| time[from][m].saturating_add(cover_time[m][b]))
+                        .min()
+                        .unwrap_or(Time::MAX);
+                }
+            }
+        }
         Routes {
             edges,
             arrival,
             cover_time,
+            pair_time,
             close,
             positions: cells.to_vec(),
             cells: n,
@@ -233,12 +260,19 @@ impl Routes {
     fn heuristic(&self, state: u64) -> Time {
         let (covered, node) = unpack(state);
         let uncovered = !covered & ((1u64 << self.cells) - 1);
+        let (pairs, n) = (&self.pair_time[node], self.cells);
         let mut distance = 0;
         let mut rest = uncovered;
         while rest != 0 {
-            let cell = rest.trailing_zeros() as usize;
-            distance = distance.max(self.cover_time[node][cell]);
+            let a = rest.trailing_zeros() as usize;
             rest &= rest - 1;
+            distance = distance.max(self.cover_time[node][a]);
+            let mut others = rest;
+            while others != 0 {
+                let b = others.trailing_zeros() as usize;
+                others &= others - 1;
+                distance = distance.max(pairs[a * n + b].min(pairs[b * n + a]));
+            }
         }
         let close = u64::from((uncovered & self.close).count_ones());
         let far = u64::from((uncovered & !self.close).count_ones());

@@ -21,7 +21,7 @@ pub struct BoundArgs {
     #[arg(long, value_name = "X,Y", value_parser = super::run::parse_position)]
     start: Option<Position>,
     /// Also compute the exact optimum for one drone that knows the map, and its actions
-    /// (maps of at most 30 cells).
+    /// (maps of at most 24 cells).
     #[arg(long)]
     exact: bool,
     /// Print one JSON object.
