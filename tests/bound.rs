@@ -178,6 +178,24 @@ fn low_tour(env: &Environment, start: Position) -> PolicySpec {
     script(&tokens.join(" "))
 }
 
+/// On a map of Far cells one drone gains at most 8 cells per Ascend only once; then each
+/// Ascend needs an idle Descend (the Ascend count of the work bound).
+#[test]
+fn far_only_maps_are_bounded_by_their_ascends() {
+    let far24 = env_file::parse(&"LLLL\n".repeat(6)).unwrap();
+    let bound = lower_bound(&far24, (0, 0), 1);
+    // 23 Far cells unseen: 8 at 10/8 steps, 15 at 20/8: 10 + 37.5, rounded up.
+    assert_eq!((bound.distance, bound.work), (58, 48));
+    assert_eq!(checked_optimum(&far24, (0, 0)), 74);
+    let far100 = env_file::parse(&"LLLLLLLLLL\n".repeat(10)).unwrap();
+    let bound = lower_bound(&far100, (0, 0), 1);
+    assert_eq!(bound.work, 238); // 10 + 91 · 20/8 = 237.5; the action count alone gives 130
+    let toured = coverage_time(&far100, (0, 0), &low_tour(&far100, (0, 0)), 0).unwrap();
+    assert!(bound.value() <= toured);
+    // Two drones: 16 cheap Far cells, 83 dear ones, shared: ⌈(20 + 207.5) / 2⌉.
+    assert_eq!(lower_bound(&far100, (0, 0), 2).work, 114);
+}
+
 /// A connected map grown cell by cell: each new cell is a neighbour of an earlier one.
 fn arb_map() -> impl Strategy<Value = (Environment, Position)> {
     (

@@ -7,14 +7,26 @@
 //!   one of its neighbours for a Far cell. All drones start together at Low over the start, so
 //!   that moment is the shortest time from the start to such a position (Dijkstra over ground
 //!   cell × altitude). The coverage time is at least the latest such moment over all cells.
-//! - **Work.** Every action takes at least 10 steps, except Hover, which covers nothing
-//!   new. A Close cell is covered only by an action that ends Low over it, and such an action
-//!   covers that one cell. Any action covers at most 8 new cells: an Ascend adds the 8 cells
-//!   around one already seen, a High move at most 5, a Low move or Descend 1. So at least
-//!   `C + ⌈F / 8⌉` actions must complete, where C and F count the Close and Far cells not seen
-//!   at deployment; the N drones act in parallel, so one of them completes at least
-//!   `⌈(C + ⌈F / 8⌉) / N⌉` actions, taking 10 steps each.
-
+//! - **Work.** Sort the actions that can happen before coverage ends into disjoint kinds: a
+//!   Low move covers at most its destination, one cell, Close or Far; a Descend lands on the
+//!   cell the drone was just High over, which it saw then, so it covers at most that cell and
+//!   only if it is Close; an Ascend covers at most the 8 cells around one already seen, all
+//!   Far; a High move at most 5 Far cells (3 if cardinal); Hover nothing. Every covering
+//!   action takes at least 10 steps. Let C and F count the Close and Far cells not seen at
+//!   deployment. Two counts follow:
+//!   - **actions**: each Close cell needs its own action and at most 8 Far cells share one, so
+//!     at least `C + ⌈F / 8⌉` actions must complete; the N drones act in parallel, so one of
+//!     them completes at least `⌈(C + ⌈F / 8⌉) / N⌉` actions, taking 10 steps each;
+//!   - **Ascends**: a drone's vertical moves alternate, starting with an Ascend, so the N
+//!     drones make at most N more Ascends than Descends, and at most C Descends cover a Close
+//!     cell: every Ascend beyond the first `k = C + N` needs a Descend that covers nothing.
+//!     Per Far cell, then, the first `8k` cost at least 10/8 steps (an Ascend each 8), the rest
+//!     at least 20/8 (an Ascend and its idle Descend; a High move costs at least 14/5, a Low
+//!     move 10). The drones' busy times add up to at most N times the coverage time T, so
+//!     `N · T ≥ 10 C + 10/8 · min(F, 8k) + 20/8 · max(0, F − 8k)`.
+//!
+//!   The work bound is the larger of the two. The second one matters on maps with few Close
+//!   cells, where a single drone cannot cover Far cells 8 per Ascend for long.
 mod exact;
 
 pub use exact::{ExactError, ExactOptimum, MAX_EXACT_CELLS, exact_optimum};
@@ -76,10 +88,15 @@ pub fn lower_bound(env: &Environment, start: Position, drones: u32) -> LowerBoun
             DetailReq::Far => far += 1,
         }
     }
+    let drones = u64::from(drones.max(1));
     let actions = close + far.div_ceil(8);
-    let per_drone = actions.div_ceil(u64::from(drones.max(1)));
+    let by_actions = 10 * actions.div_ceil(drones);
+    // In quarter steps, so every cost per Far cell is whole: 5 for the cheap, 10 for the rest.
+    let cheap = far.min(8 * (close + drones));
+    let quarters = 40 * close + 5 * cheap + 10 * (far - cheap);
+    let by_ascends = quarters.div_ceil(4 * drones);
     LowerBound {
         distance,
-        work: 10 * per_drone,
+        work: by_actions.max(by_ascends),
     }
 }
