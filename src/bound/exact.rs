@@ -11,22 +11,35 @@
 //! are from its origin, which saw all of that already, so only completions matter. Hover is
 //! never explored: it costs time and changes nothing, and nobody else acts meanwhile.
 //!
-//! The heuristic is the largest of three times no route from the current state can beat:
+//! The heuristic is the largest of four times no route from the current state can beat:
 //!
 //! - **one cell** (the distance argument of [`super::lower_bound`]): every uncovered cell still
 //!   needs the drone at a position that covers it, at least the shortest time to one away;
 //! - **two cells**: for every two uncovered cells a and b, the drone must cover both, one
 //!   first: at least the least time to cover a and then b, or b and then a, whichever is less;
-//! - **work** (the work argument): every action covers at most one Close cell or at most 8 Far
-//!   cells and takes at least 10 steps, so `10 · (C + ⌈F / 8⌉)` for C Close and F Far cells
-//!   uncovered.
+//! - **actions** (the first work argument): every action covers at most one Close cell or at
+//!   most 8 Far cells, so `A = C + ⌈F / 8⌉` more actions must complete for C Close and F Far
+//!   cells uncovered; the first of them ends no sooner than the nearest position that covers
+//!   an uncovered cell, and each other takes at least 10 steps;
+//! - **Ascends** (the second work argument): a Descend covers at most one Close cell, and the
+//!   drone makes at most one Ascend more than Descends from now on if it is Low (none more if
+//!   High), so only `8 · (C + 1)` (or `8 · C`) Far cells can cost 10/8 steps each; every other
+//!   one costs at least 20/8.
 //!
-//! Each is consistent: an action of duration d from state s to s′ lowers it by at most d. A
-//! cell (or pair) the action leaves uncovered is reached from s through s′, so its time from
-//! s is at most d plus its time from s′; a cell the action covers was within d; for a pair of
-//! which the action covers one, the other is within d plus its one-cell time from s′; and the
-//! count `C + ⌈F / 8⌉` drops by at most one per action. The maximum of consistent heuristics
-//! is consistent, so the first goal state A* takes from its queue is optimal.
+//! Each is consistent: an action of duration d from state s to s′ lowers it by at most d.
+//! For the distances: a cell (or pair) the action leaves uncovered is reached from s through
+//! s′, so its time from s is at most d plus its time from s′; a cell the action covers was
+//! within d; for a pair of which the action covers one, the other is within d plus its
+//! one-cell time from s′. For the action count: an action that covers nothing leaves A and
+//! lowers the nearest cover time by at most d; one that covers something was itself within d
+//! of s and lowers A by at most one, while the nearest cover time from s′ is at least 10. For
+//! the Ascend count (`10 C + 10/8 · min(F, 8k) + 20/8 · max(0, F − 8k)`, k as above): a Low
+//! or Descend arrival that covers a Close cell lowers it by 10 (k falls with C or stays); an
+//! Ascend covers at most 8 Far cells and makes k one less, lowering it by at most 10; an idle
+//! Descend raises k by one, lowering it by at most 10; a Low arrival on a Far cell or a High
+//! move (at most 3 cells in 10 steps, 5 in 14) by at most 20/8 per cell covered. The maximum
+//! of consistent heuristics is consistent (and rounding up keeps it so, the costs being
+//! whole), so the first goal state A* takes from its queue is optimal.
 
 use pathfinding::directed::astar::astar;
 use thiserror::Error;
@@ -93,11 +106,16 @@ pub fn exact_optimum(env: &Environment, start: Position) -> Result<ExactOptimum,
     }
     // A disconnected map would make the search exhaust every state before giving up.
     env.validate(start)?;
-    let routes = &Routes::new(env);
-    let start_node = routes.node(start, Altitude::Low);
-    let everything = (1u64 << cells.len()) - 1;
-    let initial = pack(routes.arrival[start_node], start_node);
+    let routes = Routes::new(env);
+    Ok(search(&routes, start, |state| routes.heuristic(state)))
+}
 
+/// A* from the drone Low at `start` to full coverage, with `heuristic` (which must never
+/// overestimate; the tests compare the real one with none at all, which is Dijkstra).
+fn search(routes: &Routes, start: Position, heuristic: impl Fn(u64) -> Time) -> ExactOptimum {
+    let start_node = routes.node(start, Altitude::Low);
+    let everything = (1u64 << routes.cells) - 1;
+    let initial = pack(routes.arrival[start_node], start_node);
     let (states, time) = astar(
         &initial,
         |&state| {
@@ -106,7 +124,7 @@ pub fn exact_optimum(env: &Environment, start: Position) -> Result<ExactOptimum,
                 .iter()
                 .map(move |&(_, next, cost)| (pack(covered | routes.arrival[next], next), cost))
         },
-        |&state| routes.heuristic(state),
+        |&state| heuristic(state),
         |&state| unpack(state).0 == everything,
     )
     .expect("a connected map can always be covered");
@@ -114,7 +132,7 @@ pub fn exact_optimum(env: &Environment, start: Position) -> Result<ExactOptimum,
         .windows(2)
         .map(|pair| routes.action_between(pair[0], pair[1]))
         .collect();
-    Ok(ExactOptimum { time, actions })
+    ExactOptimum { time, actions }
 }
 
 fn pack(covered: u64, node: usize) -> u64 {
@@ -260,13 +278,18 @@ impl Routes {
     fn heuristic(&self, state: u64) -> Time {
         let (covered, node) = unpack(state);
         let uncovered = !covered & ((1u64 << self.cells) - 1);
+        if uncovered == 0 {
+            return 0;
+        }
         let (pairs, n) = (&self.pair_time[node], self.cells);
-        let mut distance = 0;
+        let (mut distance, mut first) = (0, Time::MAX);
         let mut rest = uncovered;
         while rest != 0 {
             let a = rest.trailing_zeros() as usize;
             rest &= rest - 1;
-            distance = distance.max(self.cover_time[node][a]);
+            let single = self.cover_time[node][a];
+            distance = distance.max(single);
+            first = first.min(single);
             let mut others = rest;
             while others != 0 {
                 let b = others.trailing_zeros() as usize;
@@ -276,8 +299,12 @@ impl Routes {
         }
         let close = u64::from((uncovered & self.close).count_ones());
         let far = u64::from((uncovered & !self.close).count_ones());
-        let work = 10 * (close + far.div_ceil(8));
-        distance.max(work)
+        let actions = first + 10 * (close + far.div_ceil(8) - 1);
+        // Quarter steps: 5 per cheap Far cell (an eighth of an Ascend), 10 per other one.
+        let low = u64::from(node.is_multiple_of(2));
+        let cheap = far.min(8 * (close + low));
+        let ascends = (40 * close + 5 * cheap + 10 * (far - cheap)).div_ceil(4);
+        distance.max(actions).max(ascends)
     }
 
     /// The action that leads from one state to the next on the route A* found.
@@ -288,5 +315,64 @@ impl Routes {
             .find(|&&(_, next, _)| next == b)
             .map(|&(action, _, _)| action)
             .expect("consecutive states of a route are joined by an action")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    use super::*;
+    use crate::world::{NEIGHBOR_OFFSETS, Patch};
+
+    /// A connected map grown cell by cell, mostly Far when `far_bias` (where the Ascend count
+    /// matters), with a start among its cells.
+    fn arb_map() -> impl Strategy<Value = (Environment, Position)> {
+        (
+            prop::collection::vec((any::<prop::sample::Index>(), 0..8usize, 0..4u8), 0..14),
+            any::<prop::sample::Index>(),
+            any::<bool>(),
+        )
+            .prop_map(|(growth, start, far_bias)| {
+                let detail = |roll: u8| {
+                    let close = if far_bias { roll == 0 } else { roll < 2 };
+                    Patch(if close {
+                        DetailReq::Close
+                    } else {
+                        DetailReq::Far
+                    })
+                };
+                let mut cells = vec![((0, 0), detail(1))];
+                for (from, offset, roll) in growth {
+                    let (x, y) = from.get(&cells).0;
+                    let (dx, dy) = NEIGHBOR_OFFSETS[offset];
+                    let p = (x + dx, y + dy);
+                    if cells.iter().all(|(q, _)| *q != p) {
+                        cells.push((p, detail(roll)));
+                    }
+                }
+                let start = start.get(&cells).0;
+                (Environment::from_patches(cells).unwrap(), start)
+            })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig {
+            cases: 300,
+            failure_persistence: None,
+            ..ProptestConfig::default()
+        })]
+
+        /// The heuristic never overestimates: A* finds what Dijkstra (no heuristic) finds, and
+        /// from the start it is at most the optimum.
+        #[test]
+        fn heuristic_search_finds_the_dijkstra_optimum((env, start) in arb_map()) {
+            let routes = Routes::new(&env);
+            let best = search(&routes, start, |state| routes.heuristic(state));
+            let dijkstra = search(&routes, start, |_| 0);
+            prop_assert_eq!(best.time, dijkstra.time);
+            let node = routes.node(start, Altitude::Low);
+            prop_assert!(routes.heuristic(pack(routes.arrival[node], node)) <= best.time);
+        }
     }
 }
