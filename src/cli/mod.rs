@@ -2,6 +2,7 @@
 //! sentence on stderr with a non-zero exit code.
 
 mod batch;
+mod bound;
 mod demo;
 mod generate;
 mod run;
@@ -43,6 +44,8 @@ enum Command {
     Batch(batch::BatchArgs),
     /// Summarize batch results (JSON Lines) per policy, drone count and dropout.
     Summarize(summarize::SummarizeArgs),
+    /// Print a lower bound on coverage time; --exact adds the optimum for one drone.
+    Bound(bound::BoundArgs),
     /// Re-simulate replays and check that their recorded results hold.
     Verify(verify::VerifyArgs),
     /// List the policies.
@@ -78,6 +81,7 @@ pub fn main() -> i32 {
         Some(Command::Batch(args)) => batch::run(args),
         Some(Command::Summarize(args)) => summarize::run(args),
         Some(Command::Verify(args)) => verify::run(args),
+        Some(Command::Bound(args)) => bound::run(args),
         Some(Command::Generate(args)) => generate::run(args),
         Some(Command::Policies { verbose }) => policies(verbose),
     };

@@ -88,7 +88,7 @@ fn parse_failure(text: &str) -> Result<Failure, String> {
     }
 }
 
-fn parse_position(text: &str) -> Result<Position, String> {
+pub(super) fn parse_position(text: &str) -> Result<Position, String> {
     text.split_once(',')
         .and_then(|(x, y)| Some((x.trim().parse().ok()?, y.trim().parse().ok()?)))
         .ok_or_else(|| "expected X,Y, e.g. 0,0".to_string())
