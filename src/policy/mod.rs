@@ -3,19 +3,26 @@
 //! Each policy is its own module behind the [`Policy`] trait; [`registry`] builds one from a
 //! name and parameters for every command.
 
+mod mfc;
+mod mstc;
 mod params;
 mod playback;
 mod random;
 pub mod registry;
 mod script;
+mod stc;
+mod tour_follower;
 
 use crate::world::{NextActions, Time, WorldView};
 
+pub use mfc::MultiRobotForestCoverage;
+pub use mstc::MultiRobotSpanningTreeCoverage;
 pub use params::{ParamDoc, PolicyParams, parse_param};
 pub use playback::HistoryPlayback;
 pub use random::RandomPolicy;
 pub use registry::{PolicyContext, PolicyEntry, PolicyError, PolicySpec, build};
 pub use script::{ScriptError, ScriptPolicy};
+pub use stc::SpanningTreeCoverage;
 
 /// Decides NextActions from a WorldView and keeps whatever state it needs between calls.
 ///

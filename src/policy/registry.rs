@@ -6,7 +6,10 @@ use thiserror::Error;
 use crate::world::rng::{Stream, seeded};
 
 use super::params::{ParamDoc, Params, PolicyParams};
-use super::{PersistentPolicy, RandomPolicy, ScriptError, ScriptPolicy};
+use super::{
+    MultiRobotForestCoverage, MultiRobotSpanningTreeCoverage, PersistentPolicy, RandomPolicy,
+    ScriptError, ScriptPolicy, SpanningTreeCoverage,
+};
 
 /// A policy named with its parameters, as recorded in a replay (`{"name": …, "params": {…}}`).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -106,6 +109,24 @@ const ENTRIES: &[PolicyEntry] = &[
             let text = p.str("script")?.ok_or(PolicyError::MissingScript)?;
             Ok(Box::new(ScriptPolicy::parse(text, ctx.drones)?))
         },
+    },
+    PolicyEntry {
+        name: "stc",
+        summary: "Spanning Tree Coverage at Low: circumnavigate a tree of 2x2 blocks (k drones: half fly the loop forward, half backward)",
+        params: &[],
+        build: |_, _| Ok(Box::new(SpanningTreeCoverage::new())),
+    },
+    PolicyEntry {
+        name: "mstc",
+        summary: "Multi-robot STC at Low: one shared loop cut into balanced segments, flight from the start included",
+        params: &[],
+        build: |_, _| Ok(Box::new(MultiRobotSpanningTreeCoverage::new())),
+    },
+    PolicyEntry {
+        name: "mfc",
+        summary: "Multi-robot Forest Coverage at Low: one balanced tree of 2x2 blocks per drone, grown from the start",
+        params: &[],
+        build: |_, _| Ok(Box::new(MultiRobotForestCoverage::new())),
     },
 ];
 

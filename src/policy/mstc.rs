@@ -1,0 +1,133 @@
+//! The `mstc` policy: Multi-robot Spanning-Tree Coverage (Hazon & Kaminka; thesis section
+//! 1.1.2) at Low altitude: one shared STC loop split into one contiguous segment per drone.
+//!
+//! All drones start on one cell, where plain MSTC performs near its worst case (each drone
+//! follows the loop from where it stands, so the first drone does almost everything). Here each
+//! segment costs the flight from the start to its nearer end plus its length along the loop,
+//! and the cut points minimise the largest such cost (binary search on it, filling segments
+//! greedily from the start along the loop). A drone enters its segment at the nearer end. A
+//! failed drone's unvisited cells go to the drone that would finish them soonest.
+
+use crate::planning::DistanceField;
+use crate::planning::spanning_tree::{best_loop, ground_time};
+use crate::world::{
+    Altitude, Drone, DronePosition, Footprint, NextActions, Position, Time, WorldView,
+};
+
+use super::tour_follower::TourFollower;
+use super::{PersistentPolicy, Policy};
+
+/// MSTC with balanced segments; see the module documentation.
+#[derive(Clone, Debug, Default)]
+pub struct MultiRobotSpanningTreeCoverage {
+    follower: Option<TourFollower>,
+}
+
+impl MultiRobotSpanningTreeCoverage {
+    pub fn new() -> MultiRobotSpanningTreeCoverage {
+        MultiRobotSpanningTreeCoverage::default()
+    }
+
+    fn plan(view: &WorldView<'_>) -> TourFollower {
+        let footprint = view.info.footprint();
+        let start = view
+            .ensemble
+            .first()
+            .map_or(footprint.default_start(), |(_, s)| s.position().ground);
+        let (tour, _, _) = best_loop(footprint, start);
+        let drones: Vec<Drone> = view.ensemble.iter().map(|&(d, _)| d).collect();
+        let segments = balanced_segments(footprint, start, &tour[1..], drones.len());
+        let assignments = drones.into_iter().zip(segments).collect();
+        TourFollower::new(assignments, start, true)
+    }
+}
+
+/// Splits `cells` (the loop after the start cell) into at most `k` contiguous segments, each
+/// ordered from the end nearer `start`, minimising the largest flight-plus-segment time.
+pub(crate) fn balanced_segments(
+    footprint: &Footprint,
+    start: Position,
+    cells: &[Position],
+    k: usize,
+) -> Vec<Vec<Position>> {
+    if cells.is_empty() || k == 0 {
+        return vec![Vec::new(); k];
+    }
+    let low = |ground| DronePosition {
+        ground,
+        altitude: Altitude::Low,
+    };
+    let field = DistanceField::new(footprint, low(start), false);
+    let travel: Vec<Time> = cells
+        .iter()
+        .map(|&c| field.time_to(low(c)).unwrap_or(Time::MAX / 4))
+        .collect();
+    // along[i]: loop time from cells[0] to cells[i].
+    let mut along = vec![0; cells.len()];
+    for i in 1..cells.len() {
+        let step = ground_time(footprint, cells[i - 1], cells[i]).unwrap_or(Time::MAX / 4);
+        along[i] = along[i - 1] + step;
+    }
+    let cost = |i: usize, j: usize| travel[i].min(travel[j]) + along[j] - along[i];
+    // The furthest end of each segment, filling greedily, when no segment may cost more than
+    // `limit`; `None` when k segments do not suffice.
+    let cuts = |limit: Time| -> Option<Vec<(usize, usize)>> {
+        let mut segments = Vec::with_capacity(k);
+        let mut i = 0;
+        while i < cells.len() {
+            if segments.len() == k {
+                return None;
+            }
+            let mut end = None;
+            let mut j = i;
+            while j < cells.len() && along[j] - along[i] <= limit {
+                if cost(i, j) <= limit {
+                    end = Some(j);
+                }
+                j += 1;
+            }
+            let end = end?;
+            segments.push((i, end));
+            i = end + 1;
+        }
+        Some(segments)
+    };
+    let (mut lo, mut hi) = (0, cost(0, cells.len() - 1));
+    while lo < hi {
+        let mid = lo + (hi - lo) / 2;
+        if cuts(mid).is_some() {
+            hi = mid;
+        } else {
+            lo = mid + 1;
+        }
+    }
+    let mut segments: Vec<Vec<Position>> = cuts(hi)
+        .unwrap_or_else(|| vec![(0, cells.len() - 1)])
+        .into_iter()
+        .map(|(i, j)| {
+            let run = cells[i..=j].iter().copied();
+            if travel[j] < travel[i] {
+                run.rev().collect()
+            } else {
+                run.collect()
+            }
+        })
+        .collect();
+    segments.resize(k, Vec::new());
+    segments
+}
+
+impl Policy for MultiRobotSpanningTreeCoverage {
+    fn next_move(&mut self, view: &WorldView<'_>) -> NextActions {
+        self.follower
+            .get_or_insert_with(|| MultiRobotSpanningTreeCoverage::plan(view))
+            .next_move(view)
+    }
+}
+
+impl PersistentPolicy for MultiRobotSpanningTreeCoverage {
+    /// The next scenario may have another map: plan afresh at its first decision.
+    fn cleanup(&mut self, _next: &WorldView<'_>) {
+        self.follower = None;
+    }
+}

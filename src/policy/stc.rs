@@ -1,0 +1,73 @@
+//! The `stc` policy: Spanning Tree Coverage (Gabriely & Rimon; thesis section 1.1.1) at Low
+//! altitude.
+//!
+//! A spanning tree over the coarse grid of 2×2 blocks is circumnavigated from the start cell
+//! (see [`crate::planning::spanning_tree`] for partial blocks and 8-connected maps); the drone
+//! flies the loop skipping cells already covered. On a map of whole blocks it visits every cell
+//! exactly once: `10 × (cells − 1)` steps.
+//!
+//! STC is a single-robot algorithm. With k drones every drone carries the whole loop, the odd
+//! ones flying it forward and the even ones backward, each skipping what is already covered.
+//! Drone 1 alone would finish in the single-drone time and the others only cover cells sooner
+//! (skipping a covered cell never lengthens a shortest-path walk), so k drones are never slower
+//! than one; two finish in about half the time, where forward and backward meet. Further drones
+//! only trail the first two: splitting the loop is `mstc`'s job. Because every drone carries
+//! the whole loop, a failure needs no hand-over: coverage completes while one drone flies.
+
+use crate::planning::spanning_tree::best_loop;
+use crate::world::{NextActions, WorldView};
+
+use super::tour_follower::TourFollower;
+use super::{PersistentPolicy, Policy};
+
+/// Single-drone STC; see the module documentation for k drones.
+#[derive(Clone, Debug, Default)]
+pub struct SpanningTreeCoverage {
+    /// Planned at the first decision, when the footprint and the start are known.
+    follower: Option<TourFollower>,
+}
+
+impl SpanningTreeCoverage {
+    pub fn new() -> SpanningTreeCoverage {
+        SpanningTreeCoverage::default()
+    }
+
+    fn plan(view: &WorldView<'_>) -> TourFollower {
+        let footprint = view.info.footprint();
+        let start = view
+            .ensemble
+            .first()
+            .map_or(footprint.default_start(), |(_, s)| s.position().ground);
+        let (tour, _, _) = best_loop(footprint, start);
+        let forward: Vec<_> = tour.iter().skip(1).copied().collect();
+        let backward: Vec<_> = forward.iter().rev().copied().collect();
+        let assignments = view
+            .ensemble
+            .iter()
+            .map(|&(drone, _)| {
+                let targets = if drone.0 % 2 == 1 {
+                    &forward
+                } else {
+                    &backward
+                };
+                (drone, targets.clone())
+            })
+            .collect();
+        TourFollower::new(assignments, start, false)
+    }
+}
+
+impl Policy for SpanningTreeCoverage {
+    fn next_move(&mut self, view: &WorldView<'_>) -> NextActions {
+        self.follower
+            .get_or_insert_with(|| SpanningTreeCoverage::plan(view))
+            .next_move(view)
+    }
+}
+
+impl PersistentPolicy for SpanningTreeCoverage {
+    /// The next scenario may have another map: plan afresh at its first decision.
+    fn cleanup(&mut self, _next: &WorldView<'_>) {
+        self.follower = None;
+    }
+}
