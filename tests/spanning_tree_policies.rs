@@ -247,3 +247,26 @@ fn a_failed_mstc_drone_hands_its_segment_to_another() {
         assert!(outcome.time > run(&square, policy, 3).time, "{policy}");
     }
 }
+
+#[test]
+fn rebalancing_is_a_parameter_and_the_plain_algorithms_still_cover() {
+    let env = load(&dataset("nominal/testMixed1.env"));
+    let ctx = PolicyContext { drones: 8, seed: 0 };
+    let config = ScenarioConfig {
+        drones: 8,
+        dropout: 0.0005,
+        ..ScenarioConfig::default()
+    };
+    for policy in ["mstc", "mfc"] {
+        let mut spec = PolicySpec::named(policy);
+        spec.params.insert("rebalance".into(), false.into());
+        let plain = build(&spec, &ctx).unwrap();
+        let outcome = Scenario::new(Arc::clone(&env), plain, &config)
+            .unwrap()
+            .run()
+            .0;
+        assert!(outcome.completed, "{policy}");
+        spec.params.insert("rebalance".into(), "yes".into());
+        assert!(build(&spec, &ctx).is_err(), "{policy}");
+    }
+}

@@ -21,17 +21,24 @@ use super::tour_follower::TourFollower;
 use super::{PersistentPolicy, Policy};
 
 /// MFC-style forest coverage; see the module documentation.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct MultiRobotForestCoverage {
     follower: Option<TourFollower>,
+    /// Whether a drone that runs out of cells takes the far end of the longest queue.
+    rebalance: bool,
 }
 
 impl MultiRobotForestCoverage {
-    pub fn new() -> MultiRobotForestCoverage {
-        MultiRobotForestCoverage::default()
+    /// `rebalance`: whether a drone that runs out of cells takes over the far end of the
+    /// longest remaining queue (off: the plain algorithm, where it stays idle).
+    pub fn new(rebalance: bool) -> MultiRobotForestCoverage {
+        MultiRobotForestCoverage {
+            follower: None,
+            rebalance,
+        }
     }
 
-    fn plan(view: &WorldView<'_>) -> TourFollower {
+    fn plan(&self, view: &WorldView<'_>) -> TourFollower {
         let footprint = view.info.footprint();
         let start = view
             .ensemble
@@ -39,7 +46,12 @@ impl MultiRobotForestCoverage {
             .map_or(footprint.default_start(), |(_, s)| s.position().ground);
         let drones: Vec<Drone> = view.ensemble.iter().map(|&(d, _)| d).collect();
         let tours = forest_tours(footprint, start, drones.len());
-        TourFollower::new(drones.into_iter().zip(tours).collect(), start, true)
+        TourFollower::new(
+            drones.into_iter().zip(tours).collect(),
+            start,
+            true,
+            self.rebalance,
+        )
     }
 }
 
@@ -154,9 +166,12 @@ fn cut_tree(
 
 impl Policy for MultiRobotForestCoverage {
     fn next_move(&mut self, view: &WorldView<'_>) -> NextActions {
+        if self.follower.is_none() {
+            self.follower = Some(self.plan(view));
+        }
         self.follower
-            .get_or_insert_with(|| MultiRobotForestCoverage::plan(view))
-            .next_move(view)
+            .as_mut()
+            .map_or_else(NextActions::new, |f| f.next_move(view))
     }
 }
 

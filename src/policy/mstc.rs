@@ -18,17 +18,24 @@ use super::tour_follower::TourFollower;
 use super::{PersistentPolicy, Policy};
 
 /// MSTC with balanced segments; see the module documentation.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct MultiRobotSpanningTreeCoverage {
     follower: Option<TourFollower>,
+    /// Whether a drone that runs out of cells takes the far end of the longest queue.
+    rebalance: bool,
 }
 
 impl MultiRobotSpanningTreeCoverage {
-    pub fn new() -> MultiRobotSpanningTreeCoverage {
-        MultiRobotSpanningTreeCoverage::default()
+    /// `rebalance`: whether a drone that runs out of cells takes over the far end of the
+    /// longest remaining queue (off: the plain algorithm, where it stays idle).
+    pub fn new(rebalance: bool) -> MultiRobotSpanningTreeCoverage {
+        MultiRobotSpanningTreeCoverage {
+            follower: None,
+            rebalance,
+        }
     }
 
-    fn plan(view: &WorldView<'_>) -> TourFollower {
+    fn plan(&self, view: &WorldView<'_>) -> TourFollower {
         let footprint = view.info.footprint();
         let start = view
             .ensemble
@@ -38,7 +45,7 @@ impl MultiRobotSpanningTreeCoverage {
         let drones: Vec<Drone> = view.ensemble.iter().map(|&(d, _)| d).collect();
         let segments = balanced_segments(footprint, start, &tour[1..], drones.len());
         let assignments = drones.into_iter().zip(segments).collect();
-        TourFollower::new(assignments, start, true)
+        TourFollower::new(assignments, start, true, self.rebalance)
     }
 }
 
@@ -119,9 +126,12 @@ pub(crate) fn balanced_segments(
 
 impl Policy for MultiRobotSpanningTreeCoverage {
     fn next_move(&mut self, view: &WorldView<'_>) -> NextActions {
+        if self.follower.is_none() {
+            self.follower = Some(self.plan(view));
+        }
         self.follower
-            .get_or_insert_with(|| MultiRobotSpanningTreeCoverage::plan(view))
-            .next_move(view)
+            .as_mut()
+            .map_or_else(NextActions::new, |f| f.next_move(view))
     }
 }
 

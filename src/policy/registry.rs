@@ -119,14 +119,28 @@ const ENTRIES: &[PolicyEntry] = &[
     PolicyEntry {
         name: "mstc",
         summary: "Multi-robot STC at Low: one shared loop cut into balanced segments, flight from the start included",
-        params: &[],
-        build: |_, _| Ok(Box::new(MultiRobotSpanningTreeCoverage::new())),
+        params: &[ParamDoc {
+            name: "rebalance",
+            default: "true",
+            doc: "a drone that runs out of cells takes the far end of the longest queue (false: the plain algorithm)",
+        }],
+        build: |p, _| {
+            let rebalance = p.bool("rebalance")?.unwrap_or(true);
+            Ok(Box::new(MultiRobotSpanningTreeCoverage::new(rebalance)))
+        },
     },
     PolicyEntry {
         name: "mfc",
         summary: "Multi-robot Forest Coverage at Low: one balanced tree of 2x2 blocks per drone, grown from the start",
-        params: &[],
-        build: |_, _| Ok(Box::new(MultiRobotForestCoverage::new())),
+        params: &[ParamDoc {
+            name: "rebalance",
+            default: "true",
+            doc: "a drone that runs out of cells takes the far end of the longest queue (false: the plain algorithm)",
+        }],
+        build: |p, _| {
+            let rebalance = p.bool("rebalance")?.unwrap_or(true);
+            Ok(Box::new(MultiRobotForestCoverage::new(rebalance)))
+        },
     },
 ];
 

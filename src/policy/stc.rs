@@ -53,7 +53,7 @@ impl SpanningTreeCoverage {
                 (drone, targets.clone())
             })
             .collect();
-        TourFollower::new(assignments, start, false)
+        TourFollower::new(assignments, start, false, false)
     }
 }
 

@@ -7,6 +7,7 @@
 //! dropped an out-of-bounds cell or skipped covered ones, the path cuts across diagonally or
 //! routes around, so skipping never costs time (shortest times obey the triangle inequality).
 
+use std::cmp::Reverse;
 use std::collections::VecDeque;
 
 use crate::planning::ground_path;
@@ -32,6 +33,8 @@ pub(crate) struct TourFollower {
     /// Whether a failed drone's unvisited targets are handed to another drone. Policies whose
     /// drones all carry the whole tour have nothing to hand over.
     takeover: bool,
+    /// Whether a drone left without targets takes the far end of the longest queue.
+    rebalance: bool,
 }
 
 /// Octile distance: the time of a shortest path when nothing is in the way, a lower bound
@@ -53,6 +56,7 @@ impl TourFollower {
         assignments: Vec<(Drone, Vec<Position>)>,
         start: Position,
         takeover: bool,
+        rebalance: bool,
     ) -> TourFollower {
         let legs = assignments
             .into_iter()
@@ -65,7 +69,11 @@ impl TourFollower {
                 at: start,
             })
             .collect();
-        TourFollower { legs, takeover }
+        TourFollower {
+            legs,
+            takeover,
+            rebalance,
+        }
     }
 
     /// The commands for the waiting drones of `view`, after handing over the targets of
@@ -81,10 +89,14 @@ impl TourFollower {
         self.hand_over_failed(&observed);
         let mut actions = NextActions::new();
         for (drone, at) in view.waiting_drones() {
-            let Some(leg) = self.legs.iter_mut().find(|l| l.drone == drone) else {
+            let Some(i) = self.legs.iter().position(|l| l.drone == drone) else {
                 continue;
             };
-            if let Some(action) = leg.next_action(at.ground, &observed, view) {
+            self.legs[i].drop_reached(at.ground, &observed);
+            if self.rebalance && self.legs[i].targets.is_empty() {
+                self.steal_for(i, &observed);
+            }
+            if let Some(action) = self.legs[i].next_action(at.ground, view) {
                 actions.push((drone, action));
             }
         }
@@ -130,6 +142,45 @@ impl TourFollower {
             }
         }
     }
+
+    /// Gives the idle drone `thief` the far end of the longest queue, as much of it as lets both
+    /// finish about together (the thief flies to that end first, then works back toward the
+    /// owner).
+    fn steal_for(&mut self, thief: usize, observed: &impl Fn(Position) -> bool) {
+        for leg in &mut self.legs {
+            leg.targets.retain(|&p| !observed(p));
+        }
+        let victim = self
+            .legs
+            .iter()
+            .enumerate()
+            .filter(|&(j, l)| j != thief && l.alive && l.targets.len() >= 2)
+            .map(|(j, l)| (l.queue_time(), Reverse(j)))
+            .max();
+        let Some((total, Reverse(v))) = victim else {
+            return;
+        };
+        let targets = &self.legs[v].targets;
+        let n = targets.len();
+        let travel = octile(self.legs[thief].at, targets[n - 1]);
+        // Take the last k targets while the thief's share stays no longer than the owner's.
+        let (mut share, mut take) = (0, 0);
+        for k in 1..n {
+            if k > 1 {
+                share += octile(targets[n - k], targets[n - k + 1]);
+            }
+            let rest = total.saturating_sub(share + octile(targets[n - k - 1], targets[n - k]));
+            if travel + share > rest {
+                break;
+            }
+            take = k;
+        }
+        if take == 0 {
+            return;
+        }
+        let stolen: Vec<Position> = self.legs[v].targets.drain(n - take..).rev().collect();
+        self.legs[thief].targets.extend(stolen);
+    }
 }
 
 impl Leg {
@@ -144,12 +195,8 @@ impl Leg {
         time
     }
 
-    fn next_action(
-        &mut self,
-        at: Position,
-        observed: &impl Fn(Position) -> bool,
-        view: &WorldView<'_>,
-    ) -> Option<Action> {
+    /// Drops the leading targets that are already covered.
+    fn drop_reached(&mut self, at: Position, observed: &impl Fn(Position) -> bool) {
         while self
             .targets
             .front()
@@ -157,6 +204,10 @@ impl Leg {
         {
             self.targets.pop_front();
         }
+    }
+
+    /// The next move toward the first target, planning a shortest path when the target changed.
+    fn next_action(&mut self, at: Position, view: &WorldView<'_>) -> Option<Action> {
         let Some(&goal) = self.targets.front() else {
             self.route.clear();
             self.goal = None;
