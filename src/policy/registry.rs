@@ -131,7 +131,7 @@ const ENTRIES: &[PolicyEntry] = &[
     },
     PolicyEntry {
         name: "mfc",
-        summary: "Multi-robot Forest Coverage at Low: one balanced tree of 2x2 blocks per drone, grown from the start",
+        summary: "Multi-robot Forest Coverage at Low: the STC tree cut into one balanced subtree per drone, flight from the start included",
         params: &[ParamDoc {
             name: "rebalance",
             default: "true",
