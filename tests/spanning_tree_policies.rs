@@ -270,3 +270,27 @@ fn rebalancing_is_a_parameter_and_the_plain_algorithms_still_cover() {
         assert!(build(&spec, &ctx).is_err(), "{policy}");
     }
 }
+
+#[test]
+fn cleanup_plans_afresh_for_the_next_map() {
+    use oprc::world::WorldState;
+    let first = load(&dataset("examples/8.env"));
+    let second = load(&dataset("examples/7.env"));
+    let config = ScenarioConfig {
+        drones: 3,
+        ..ScenarioConfig::default()
+    };
+    let ctx = PolicyContext { drones: 3, seed: 0 };
+    for policy in FAMILY {
+        let built = build(&PolicySpec::named(policy), &ctx).unwrap();
+        let (_, mut carried) = Scenario::new(Arc::clone(&first), built, &config)
+            .unwrap()
+            .run();
+        let start = second.footprint().default_start();
+        carried.cleanup(&WorldState::new(Arc::clone(&second), start, 3).view(0));
+        let (again, _) = Scenario::new(Arc::clone(&second), carried, &config)
+            .unwrap()
+            .run();
+        assert_eq!(again, run(&second, policy, 3), "{policy}");
+    }
+}
