@@ -10,6 +10,7 @@ use oprc::policy::{PolicyContext, PolicySpec, build};
 use oprc::world::{Drone, Environment, Failure, Outcome, Scenario, ScenarioConfig, Stepping};
 
 const FAMILY: [&str; 3] = ["stc", "mstc", "mfc"];
+const FAMILY_HIGH: [&str; 3] = ["stc@high", "mstc@high", "mfc@high"];
 
 fn dataset(path: &str) -> PathBuf {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/datasets/oprc_env");
@@ -26,12 +27,24 @@ fn load(path: &Path) -> Arc<Environment> {
     Arc::new(parse(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display())))
 }
 
+/// A policy of the family; `name@high` sets `altitude=high`.
+fn spec(policy: &str) -> PolicySpec {
+    match policy.split_once('@') {
+        Some((name, altitude)) => {
+            let mut spec = PolicySpec::named(name);
+            spec.params.insert("altitude".into(), altitude.into());
+            spec
+        }
+        None => PolicySpec::named(policy),
+    }
+}
+
 fn run_with(env: &Arc<Environment>, policy: &str, config: &ScenarioConfig) -> Outcome {
     let ctx = PolicyContext {
         drones: config.drones,
         seed: config.seed,
     };
-    let policy = build(&PolicySpec::named(policy), &ctx).unwrap();
+    let policy = build(&spec(policy), &ctx).unwrap();
     Scenario::new(Arc::clone(env), policy, config)
         .unwrap()
         .run()
@@ -117,7 +130,7 @@ fn a_corner_only_link_between_blocks_is_crossed_diagonally() {
 fn every_example_map_is_covered_by_1_3_and_8_drones_with_and_without_dropout() {
     for path in example_maps() {
         let env = load(&path);
-        for policy in FAMILY {
+        for policy in FAMILY.iter().chain(&FAMILY_HIGH) {
             for drones in [1, 3, 8] {
                 for dropout in [0.0, 0.0005, 0.01] {
                     let config = ScenarioConfig {
@@ -184,7 +197,7 @@ fn event_driven_and_step_by_step_runs_agree_with_dropout() {
     ];
     for path in maps {
         let env = load(&path);
-        for policy in FAMILY {
+        for policy in FAMILY.iter().chain(&FAMILY_HIGH) {
             let config = |stepping| ScenarioConfig {
                 drones: 4,
                 dropout: 0.002,
@@ -269,6 +282,15 @@ fn rebalancing_is_a_parameter_and_the_plain_algorithms_still_cover() {
         spec.params.insert("rebalance".into(), "yes".into());
         assert!(build(&spec, &ctx).is_err(), "{policy}");
     }
+    for policy in FAMILY {
+        let mut spec = PolicySpec::named(policy);
+        spec.params.insert("altitude".into(), "middle".into());
+        let err = build(&spec, &ctx).err().expect("refused").to_string();
+        assert_eq!(
+            err,
+            format!("policy '{policy}' parameter 'altitude' must be low or high, not \"middle\"")
+        );
+    }
 }
 
 #[test]
@@ -292,5 +314,55 @@ fn cleanup_plans_afresh_for_the_next_map() {
             .unwrap()
             .run();
         assert_eq!(again, run(&second, policy, 3), "{policy}");
+    }
+}
+
+#[test]
+fn at_high_one_drone_gives_the_high_sweep_first_figures() {
+    // 4.env: Ascend, NE over the centre, Descend onto the Close centre: 34 steps. 11.env (a
+    // 1×7 strip, Close but for one cell): the High pass sees it all in 3 + 3 moves, then the
+    // drone comes back at Low over the six Close cells: 130 steps (thesis figure 3.5).
+    for policy in FAMILY_HIGH {
+        assert_eq!(
+            run(&load(&dataset("examples/4.env")), policy, 1).time,
+            34,
+            "{policy}"
+        );
+        assert_eq!(
+            run(&load(&dataset("examples/11.env")), policy, 1).time,
+            130,
+            "{policy}"
+        );
+    }
+}
+
+#[test]
+fn at_high_an_all_far_map_needs_no_low_visit() {
+    // 9×9 Far cells are nine 3×3 squares: Ascend, NE to the first centre, then 8 hops of three
+    // side steps between centres, and nothing is left for Low.
+    let far = map(&"LLLLLLLLL\n".repeat(9));
+    for policy in FAMILY_HIGH {
+        let outcome = run(&far, policy, 1);
+        assert_eq!(outcome.time, 10 + 14 + 8 * 30, "{policy}");
+        assert_eq!(outcome.decisions, 2 + 8 * 3, "{policy}");
+    }
+}
+
+#[test]
+fn at_high_failed_and_idle_drones_still_leave_nothing_uncovered() {
+    let env = load(&dataset("nominal/testMixed1.env"));
+    for policy in FAMILY_HIGH {
+        for seed in 0..3 {
+            let config = ScenarioConfig {
+                drones: 8,
+                dropout: 0.0005,
+                seed,
+                ..ScenarioConfig::default()
+            };
+            assert!(
+                run_with(&env, policy, &config).completed,
+                "{policy} seed {seed}"
+            );
+        }
     }
 }

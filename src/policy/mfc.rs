@@ -17,6 +17,7 @@ use crate::world::{
     Altitude, Drone, DronePosition, Footprint, NextActions, Position, Time, WorldView,
 };
 
+use super::high_cover::{CoverAltitude, plan_targets};
 use super::tour_follower::TourFollower;
 use super::{PersistentPolicy, Policy};
 
@@ -26,15 +27,17 @@ pub struct MultiRobotForestCoverage {
     follower: Option<TourFollower>,
     /// Whether a drone that runs out of cells takes the far end of the longest queue.
     rebalance: bool,
+    altitude: CoverAltitude,
 }
 
 impl MultiRobotForestCoverage {
     /// `rebalance`: whether a drone that runs out of cells takes over the far end of the
     /// longest remaining queue (off: the plain algorithm, where it stays idle).
-    pub fn new(rebalance: bool) -> MultiRobotForestCoverage {
+    pub fn new(rebalance: bool, altitude: CoverAltitude) -> MultiRobotForestCoverage {
         MultiRobotForestCoverage {
             follower: None,
             rebalance,
+            altitude,
         }
     }
 
@@ -45,9 +48,16 @@ impl MultiRobotForestCoverage {
             .first()
             .map_or(footprint.default_start(), |(_, s)| s.position().ground);
         let drones: Vec<Drone> = view.ensemble.iter().map(|&(d, _)| d).collect();
-        let tours = forest_tours(footprint, start, drones.len());
+        let shares = plan_targets(
+            footprint,
+            start,
+            drones.len(),
+            self.altitude,
+            &forest_tours,
+            false,
+        );
         TourFollower::new(
-            drones.into_iter().zip(tours).collect(),
+            drones.into_iter().zip(shares).collect(),
             start,
             true,
             self.rebalance,

@@ -3,6 +3,7 @@
 //! Each policy is its own module behind the [`Policy`] trait; [`registry`] builds one from a
 //! name and parameters for every command.
 
+mod high_cover;
 mod mfc;
 mod mstc;
 mod params;
@@ -15,6 +16,7 @@ mod tour_follower;
 
 use crate::world::{NextActions, Time, WorldView};
 
+pub use high_cover::CoverAltitude;
 pub use mfc::MultiRobotForestCoverage;
 pub use mstc::MultiRobotSpanningTreeCoverage;
 pub use params::{ParamDoc, PolicyParams, parse_param};

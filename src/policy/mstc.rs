@@ -14,6 +14,7 @@ use crate::world::{
     Altitude, Drone, DronePosition, Footprint, NextActions, Position, Time, WorldView,
 };
 
+use super::high_cover::{CoverAltitude, plan_targets};
 use super::tour_follower::TourFollower;
 use super::{PersistentPolicy, Policy};
 
@@ -23,15 +24,17 @@ pub struct MultiRobotSpanningTreeCoverage {
     follower: Option<TourFollower>,
     /// Whether a drone that runs out of cells takes the far end of the longest queue.
     rebalance: bool,
+    altitude: CoverAltitude,
 }
 
 impl MultiRobotSpanningTreeCoverage {
     /// `rebalance`: whether a drone that runs out of cells takes over the far end of the
     /// longest remaining queue (off: the plain algorithm, where it stays idle).
-    pub fn new(rebalance: bool) -> MultiRobotSpanningTreeCoverage {
+    pub fn new(rebalance: bool, altitude: CoverAltitude) -> MultiRobotSpanningTreeCoverage {
         MultiRobotSpanningTreeCoverage {
             follower: None,
             rebalance,
+            altitude,
         }
     }
 
@@ -41,12 +44,24 @@ impl MultiRobotSpanningTreeCoverage {
             .ensemble
             .first()
             .map_or(footprint.default_start(), |(_, s)| s.position().ground);
-        let (tour, _, _) = best_loop(footprint, start);
         let drones: Vec<Drone> = view.ensemble.iter().map(|&(d, _)| d).collect();
-        let segments = balanced_segments(footprint, start, &tour[1..], drones.len());
-        let assignments = drones.into_iter().zip(segments).collect();
+        let shares = plan_targets(
+            footprint,
+            start,
+            drones.len(),
+            self.altitude,
+            &loop_segments,
+            false,
+        );
+        let assignments = drones.into_iter().zip(shares).collect();
         TourFollower::new(assignments, start, true, self.rebalance)
     }
+}
+
+/// The STC loop from `start` cut into `k` balanced segments.
+fn loop_segments(footprint: &Footprint, start: Position, k: usize) -> Vec<Vec<Position>> {
+    let (tour, _, _) = best_loop(footprint, start);
+    balanced_segments(footprint, start, &tour[1..], k)
 }
 
 /// Splits `cells` (the loop after the start cell) into at most `k` contiguous segments, each

@@ -7,8 +7,8 @@ use crate::world::rng::{Stream, seeded};
 
 use super::params::{ParamDoc, Params, PolicyParams};
 use super::{
-    MultiRobotForestCoverage, MultiRobotSpanningTreeCoverage, PersistentPolicy, RandomPolicy,
-    ScriptError, ScriptPolicy, SpanningTreeCoverage,
+    CoverAltitude, MultiRobotForestCoverage, MultiRobotSpanningTreeCoverage, PersistentPolicy,
+    RandomPolicy, ScriptError, ScriptPolicy, SpanningTreeCoverage,
 };
 
 /// A policy named with its parameters, as recorded in a replay (`{"name": …, "params": {…}}`).
@@ -72,6 +72,32 @@ pub struct PolicyEntry {
     build: Builder,
 }
 
+/// The `altitude` parameter of the spanning-tree family.
+const ALTITUDE: ParamDoc = ParamDoc {
+    name: "altitude",
+    default: "low",
+    doc: "low: cover every cell at Low; high: cover 3x3 squares at High, then visit at Low the cells still not covered (Classified Close ones)",
+};
+
+/// Reads the `altitude` parameter.
+fn altitude(p: &Params<'_>, policy: &str) -> Result<CoverAltitude, PolicyError> {
+    match p.str("altitude")? {
+        None => Ok(CoverAltitude::Low),
+        Some(text) => CoverAltitude::parse(text).ok_or_else(|| PolicyError::BadParam {
+            policy: policy.to_string(),
+            param: "altitude".to_string(),
+            expected: "low or high".to_string(),
+            got: format!("\"{text}\""),
+        }),
+    }
+}
+
+const REBALANCE: ParamDoc = ParamDoc {
+    name: "rebalance",
+    default: "true",
+    doc: "a drone that runs out of cells takes the far end of the longest queue (false: the plain algorithm)",
+};
+
 const ENTRIES: &[PolicyEntry] = &[
     PolicyEntry {
         name: "random",
@@ -113,33 +139,31 @@ const ENTRIES: &[PolicyEntry] = &[
     PolicyEntry {
         name: "stc",
         summary: "Spanning Tree Coverage at Low: circumnavigate a tree of 2x2 blocks (k drones: half fly the loop forward, half backward)",
-        params: &[],
-        build: |_, _| Ok(Box::new(SpanningTreeCoverage::new())),
+        params: &[ALTITUDE],
+        build: |p, _| Ok(Box::new(SpanningTreeCoverage::new(altitude(p, "stc")?))),
     },
     PolicyEntry {
         name: "mstc",
         summary: "Multi-robot STC at Low: one shared loop cut into balanced segments, flight from the start included",
-        params: &[ParamDoc {
-            name: "rebalance",
-            default: "true",
-            doc: "a drone that runs out of cells takes the far end of the longest queue (false: the plain algorithm)",
-        }],
+        params: &[REBALANCE, ALTITUDE],
         build: |p, _| {
             let rebalance = p.bool("rebalance")?.unwrap_or(true);
-            Ok(Box::new(MultiRobotSpanningTreeCoverage::new(rebalance)))
+            Ok(Box::new(MultiRobotSpanningTreeCoverage::new(
+                rebalance,
+                altitude(p, "mstc")?,
+            )))
         },
     },
     PolicyEntry {
         name: "mfc",
         summary: "Multi-robot Forest Coverage at Low: the STC tree cut into one balanced subtree per drone, flight from the start included",
-        params: &[ParamDoc {
-            name: "rebalance",
-            default: "true",
-            doc: "a drone that runs out of cells takes the far end of the longest queue (false: the plain algorithm)",
-        }],
+        params: &[REBALANCE, ALTITUDE],
         build: |p, _| {
             let rebalance = p.bool("rebalance")?.unwrap_or(true);
-            Ok(Box::new(MultiRobotForestCoverage::new(rebalance)))
+            Ok(Box::new(MultiRobotForestCoverage::new(
+                rebalance,
+                altitude(p, "mfc")?,
+            )))
         },
     },
 ];

@@ -15,8 +15,9 @@
 //! the whole loop, a failure needs no hand-over: coverage completes while one drone flies.
 
 use crate::planning::spanning_tree::best_loop;
-use crate::world::{NextActions, WorldView};
+use crate::world::{Footprint, NextActions, Position, WorldView};
 
+use super::high_cover::{CoverAltitude, plan_targets};
 use super::tour_follower::TourFollower;
 use super::{PersistentPolicy, Policy};
 
@@ -25,43 +26,60 @@ use super::{PersistentPolicy, Policy};
 pub struct SpanningTreeCoverage {
     /// Planned at the first decision, when the footprint and the start are known.
     follower: Option<TourFollower>,
+    altitude: CoverAltitude,
 }
 
 impl SpanningTreeCoverage {
-    pub fn new() -> SpanningTreeCoverage {
-        SpanningTreeCoverage::default()
+    pub fn new(altitude: CoverAltitude) -> SpanningTreeCoverage {
+        SpanningTreeCoverage {
+            follower: None,
+            altitude,
+        }
     }
 
-    fn plan(view: &WorldView<'_>) -> TourFollower {
+    fn plan(&self, view: &WorldView<'_>) -> TourFollower {
         let footprint = view.info.footprint();
         let start = view
             .ensemble
             .first()
             .map_or(footprint.default_start(), |(_, s)| s.position().ground);
-        let (tour, _, _) = best_loop(footprint, start);
-        let forward: Vec<_> = tour.iter().skip(1).copied().collect();
-        let backward: Vec<_> = forward.iter().rev().copied().collect();
-        let assignments = view
-            .ensemble
-            .iter()
-            .map(|&(drone, _)| {
-                let targets = if drone.0 % 2 == 1 {
-                    &forward
-                } else {
-                    &backward
-                };
-                (drone, targets.clone())
-            })
-            .collect();
-        TourFollower::new(assignments, start, false, false)
+        let shares = plan_targets(
+            footprint,
+            start,
+            view.ensemble.len(),
+            self.altitude,
+            &both_ways,
+            true,
+        );
+        let drones = view.ensemble.iter().map(|&(drone, _)| drone);
+        TourFollower::new(drones.zip(shares).collect(), start, false, false)
     }
+}
+
+/// The whole STC loop for every drone: forward for the first, third, …, backward for the others.
+fn both_ways(footprint: &Footprint, start: Position, k: usize) -> Vec<Vec<Position>> {
+    let (tour, _, _) = best_loop(footprint, start);
+    let forward: Vec<Position> = tour.iter().skip(1).copied().collect();
+    let backward: Vec<Position> = forward.iter().rev().copied().collect();
+    (0..k)
+        .map(|i| {
+            if i % 2 == 0 {
+                forward.clone()
+            } else {
+                backward.clone()
+            }
+        })
+        .collect()
 }
 
 impl Policy for SpanningTreeCoverage {
     fn next_move(&mut self, view: &WorldView<'_>) -> NextActions {
+        if self.follower.is_none() {
+            self.follower = Some(self.plan(view));
+        }
         self.follower
-            .get_or_insert_with(|| SpanningTreeCoverage::plan(view))
-            .next_move(view)
+            .as_mut()
+            .map_or_else(NextActions::new, |f| f.next_move(view))
     }
 }
 

@@ -11,17 +11,20 @@ use std::cmp::Reverse;
 use std::collections::VecDeque;
 
 use crate::planning::ground_path;
-use crate::world::{Action, Drone, NextActions, Position, Time, WorldView};
+use crate::world::{
+    Action, Altitude, Drone, DronePosition, NextActions, PatchInfo, Position, Time, VerticalDir,
+    WorldView,
+};
 
 /// One drone's share of the work.
 #[derive(Clone, Debug)]
 struct Leg {
     drone: Drone,
     alive: bool,
-    targets: VecDeque<Position>,
-    /// The rest of the path to `goal`.
+    targets: VecDeque<DronePosition>,
+    /// The rest of the ground path to `goal`.
     route: VecDeque<Action>,
-    goal: Option<Position>,
+    goal: Option<DronePosition>,
     /// Where the drone was last seen waiting or acting from.
     at: Position,
 }
@@ -37,9 +40,10 @@ pub(crate) struct TourFollower {
     rebalance: bool,
 }
 
-/// Octile distance: the time of a shortest path when nothing is in the way, a lower bound
-/// otherwise. Cheap enough to estimate the length of whole queues.
-fn octile(a: Position, b: Position) -> Time {
+/// Octile distance between the ground cells: the time of a shortest path when nothing is in
+/// the way, a lower bound otherwise. Cheap enough to estimate the length of whole queues.
+fn octile(a: impl Into<Ground>, b: impl Into<Ground>) -> Time {
+    let (a, b) = (a.into().0, b.into().0);
     let (dx, dy) = ((a.0 - b.0).unsigned_abs(), (a.1 - b.1).unsigned_abs());
     Time::from(10 * dx.max(dy) + 4 * dx.min(dy))
 }
@@ -50,10 +54,48 @@ fn step_to(from: Position, to: Position) -> Option<Action> {
     Action::ALL[..8].iter().copied().find(|a| a.hop() == hop)
 }
 
+/// The ground cell of a target or a position.
+struct Ground(Position);
+
+impl From<Position> for Ground {
+    fn from(p: Position) -> Ground {
+        Ground(p)
+    }
+}
+
+impl From<DronePosition> for Ground {
+    fn from(p: DronePosition) -> Ground {
+        Ground(p.ground)
+    }
+}
+
+/// Low over `ground`.
+pub(crate) fn low(ground: Position) -> DronePosition {
+    DronePosition {
+        ground,
+        altitude: Altitude::Low,
+    }
+}
+
+/// Whether there is nothing left to see from `target`: its cell is FullyObserved (Low), or no
+/// cell of its 3×3 view is still Unseen (High).
+fn is_done(view: &WorldView<'_>, target: DronePosition) -> bool {
+    let (x, y) = target.ground;
+    match target.altitude {
+        Altitude::Low => view
+            .info
+            .get(target.ground)
+            .is_none_or(PatchInfo::is_fully_observed),
+        Altitude::High => (-1..=1).all(|dy| {
+            (-1..=1).all(|dx| view.info.get((x + dx, y + dy)) != Some(PatchInfo::Unseen))
+        }),
+    }
+}
+
 impl TourFollower {
-    /// Drone `d` flies `targets[d]` in order, starting from `start`.
+    /// Drone `d` flies to the positions `targets[d]` in order, starting from `start`.
     pub(crate) fn new(
-        assignments: Vec<(Drone, Vec<Position>)>,
+        assignments: Vec<(Drone, Vec<DronePosition>)>,
         start: Position,
         takeover: bool,
         rebalance: bool,
@@ -79,7 +121,7 @@ impl TourFollower {
     /// The commands for the waiting drones of `view`, after handing over the targets of
     /// drones that have failed since the last call.
     pub(crate) fn next_move(&mut self, view: &WorldView<'_>) -> NextActions {
-        let observed = |p: Position| view.info.get(p).is_none_or(|info| info.is_fully_observed());
+        let observed = |p: DronePosition| is_done(view, p);
         for leg in &mut self.legs {
             match view.ensemble.iter().find(|(d, _)| *d == leg.drone) {
                 Some((_, status)) => leg.at = status.position().ground,
@@ -92,11 +134,11 @@ impl TourFollower {
             let Some(i) = self.legs.iter().position(|l| l.drone == drone) else {
                 continue;
             };
-            self.legs[i].drop_reached(at.ground, &observed);
+            self.legs[i].drop_reached(at, &observed);
             if self.rebalance && self.legs[i].targets.is_empty() {
                 self.steal_for(i, &observed);
             }
-            if let Some(action) = self.legs[i].next_action(at.ground, view) {
+            if let Some(action) = self.legs[i].next_action(at, view) {
                 actions.push((drone, action));
             }
         }
@@ -106,12 +148,12 @@ impl TourFollower {
     /// Gives each failed drone's unvisited targets to the operational drone that would finish
     /// them soonest: its own queue, then a flight to the nearer end of the orphaned run, then
     /// the run itself (in the direction that starts at that end).
-    fn hand_over_failed(&mut self, observed: &impl Fn(Position) -> bool) {
+    fn hand_over_failed(&mut self, observed: &impl Fn(DronePosition) -> bool) {
         for i in 0..self.legs.len() {
             if self.legs[i].alive || self.legs[i].targets.is_empty() {
                 continue;
             }
-            let orphan: Vec<Position> = std::mem::take(&mut self.legs[i].targets)
+            let orphan: Vec<DronePosition> = std::mem::take(&mut self.legs[i].targets)
                 .into_iter()
                 .filter(|&p| !observed(p))
                 .collect();
@@ -126,14 +168,14 @@ impl TourFollower {
                 .enumerate()
                 .filter(|(_, l)| l.alive)
                 .map(|(j, l)| {
-                    let end = l.targets.back().copied().unwrap_or(l.at);
+                    let end = l.targets.back().map_or(l.at, |t| t.ground);
                     let reach = octile(end, first).min(octile(end, last));
                     (l.queue_time() + reach + run_length, j)
                 })
                 .min();
             if let Some((_, j)) = best {
                 let leg = &mut self.legs[j];
-                let end = leg.targets.back().copied().unwrap_or(leg.at);
+                let end = leg.targets.back().map_or(leg.at, |t| t.ground);
                 if octile(end, last) < octile(end, first) {
                     leg.targets.extend(orphan.into_iter().rev());
                 } else {
@@ -146,7 +188,7 @@ impl TourFollower {
     /// Gives the idle drone `thief` the far end of the longest queue, as much of it as lets both
     /// finish about together (the thief flies to that end first, then works back toward the
     /// owner).
-    fn steal_for(&mut self, thief: usize, observed: &impl Fn(Position) -> bool) {
+    fn steal_for(&mut self, thief: usize, observed: &impl Fn(DronePosition) -> bool) {
         for leg in &mut self.legs {
             leg.targets.retain(|&p| !observed(p));
         }
@@ -178,7 +220,7 @@ impl TourFollower {
         if take == 0 {
             return;
         }
-        let stolen: Vec<Position> = self.legs[v].targets.drain(n - take..).rev().collect();
+        let stolen: Vec<DronePosition> = self.legs[v].targets.drain(n - take..).rev().collect();
         self.legs[thief].targets.extend(stolen);
     }
 }
@@ -190,13 +232,13 @@ impl Leg {
         let mut time = 0;
         for &t in &self.targets {
             time += octile(at, t);
-            at = t;
+            at = t.ground;
         }
         time
     }
 
     /// Drops the leading targets that are already covered.
-    fn drop_reached(&mut self, at: Position, observed: &impl Fn(Position) -> bool) {
+    fn drop_reached(&mut self, at: DronePosition, observed: &impl Fn(DronePosition) -> bool) {
         while self
             .targets
             .front()
@@ -206,18 +248,30 @@ impl Leg {
         }
     }
 
-    /// The next move toward the first target, planning a shortest path when the target changed.
-    fn next_action(&mut self, at: Position, view: &WorldView<'_>) -> Option<Action> {
+    /// The next move toward the first target: up first when it is High (a High flight sees
+    /// more on the way), down only over it when it is Low, and a shortest ground path between,
+    /// planned again when the target changed.
+    fn next_action(&mut self, at: DronePosition, view: &WorldView<'_>) -> Option<Action> {
         let Some(&goal) = self.targets.front() else {
             self.route.clear();
             self.goal = None;
             return None;
         };
+        let vertical = match (at.altitude, goal.altitude) {
+            (Altitude::Low, Altitude::High) => Some(VerticalDir::Ascend),
+            (Altitude::High, Altitude::Low) if at.ground == goal.ground => {
+                Some(VerticalDir::Descend)
+            }
+            _ => None,
+        };
+        if let Some(dir) = vertical {
+            return Some(Action::MoveVertical(dir));
+        }
         if self.goal != Some(goal) || self.route.is_empty() {
             self.goal = Some(goal);
-            self.route = match step_to(at, goal) {
+            self.route = match step_to(at.ground, goal.ground) {
                 Some(action) => VecDeque::from([action]),
-                None => ground_path(view.info.footprint(), at, goal)
+                None => ground_path(view.info.footprint(), at.ground, goal.ground)
                     .unwrap_or_default()
                     .into(),
             };
