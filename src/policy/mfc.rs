@@ -10,6 +10,9 @@
 //! that needs at most k pieces. The piece holding the start is flown from the start cell, the
 //! others from their root's cell nearest the start. A failed drone's unvisited cells go to the
 //! drone that would finish them soonest.
+//!
+//! `--param altitude=high` runs the same coverage over 3×3 squares at High and then visits
+//! at Low what is left (see `high_cover.rs`).
 
 use crate::planning::DistanceField;
 use crate::planning::spanning_tree::{BlockForest, BlockGrid, best_loop, circumnavigate};

@@ -7,6 +7,9 @@
 //! and the cut points minimise the largest such cost (binary search on it, filling segments
 //! greedily from the start along the loop). A drone enters its segment at the nearer end. A
 //! failed drone's unvisited cells go to the drone that would finish them soonest.
+//!
+//! `--param altitude=high` runs the same coverage over 3×3 squares at High and then visits
+//! at Low what is left (see `high_cover.rs`).
 
 use crate::planning::DistanceField;
 use crate::planning::spanning_tree::{best_loop, ground_time};

@@ -138,13 +138,13 @@ const ENTRIES: &[PolicyEntry] = &[
     },
     PolicyEntry {
         name: "stc",
-        summary: "Spanning Tree Coverage at Low: circumnavigate a tree of 2x2 blocks (k drones: half fly the loop forward, half backward)",
+        summary: "Spanning Tree Coverage: circumnavigate a tree of 2x2 blocks (k drones: half fly the loop forward, half backward)",
         params: &[ALTITUDE],
         build: |p, _| Ok(Box::new(SpanningTreeCoverage::new(altitude(p, "stc")?))),
     },
     PolicyEntry {
         name: "mstc",
-        summary: "Multi-robot STC at Low: one shared loop cut into balanced segments, flight from the start included",
+        summary: "Multi-robot STC: one shared loop cut into balanced segments, flight from the start included",
         params: &[REBALANCE, ALTITUDE],
         build: |p, _| {
             let rebalance = p.bool("rebalance")?.unwrap_or(true);
@@ -156,7 +156,7 @@ const ENTRIES: &[PolicyEntry] = &[
     },
     PolicyEntry {
         name: "mfc",
-        summary: "Multi-robot Forest Coverage at Low: the STC tree cut into one balanced subtree per drone, flight from the start included",
+        summary: "Multi-robot Forest Coverage: the STC tree cut into one balanced subtree per drone, flight from the start included",
         params: &[REBALANCE, ALTITUDE],
         build: |p, _| {
             let rebalance = p.bool("rebalance")?.unwrap_or(true);

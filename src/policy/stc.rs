@@ -13,6 +13,9 @@
 //! than one; two finish in about half the time, where forward and backward meet. Further drones
 //! only trail the first two: splitting the loop is `mstc`'s job. Because every drone carries
 //! the whole loop, a failure needs no hand-over: coverage completes while one drone flies.
+//!
+//! `--param altitude=high` runs the same coverage over 3×3 squares at High and then visits
+//! at Low what is left (see `high_cover.rs`).
 
 use crate::planning::spanning_tree::best_loop;
 use crate::world::{Footprint, NextActions, Position, WorldView};
