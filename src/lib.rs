@@ -11,4 +11,5 @@ pub mod formats;
 pub mod generate;
 pub mod planning;
 pub mod policy;
+pub mod render;
 pub mod world;

@@ -2,6 +2,7 @@
 //! sentence on stderr with a non-zero exit code.
 
 mod demo;
+mod export;
 mod generate;
 mod run;
 mod text;
@@ -34,6 +35,8 @@ enum Command {
     Generate(generate::GenerateArgs),
     /// Re-simulate replays and check that their recorded results hold.
     Verify(verify::VerifyArgs),
+    /// Write PNG frames (and optionally an animated GIF) of a replay; needs no display.
+    Export(export::ExportArgs),
     /// List the policies.
     Policies {
         /// Also list each policy's parameters.
@@ -66,6 +69,7 @@ pub fn main() -> i32 {
         Some(Command::Run(args)) => run::run(args),
         Some(Command::Verify(args)) => verify::run(args),
         Some(Command::Generate(args)) => generate::run(args),
+        Some(Command::Export(args)) => export::run(args),
         Some(Command::Policies { verbose }) => policies(verbose),
     };
     match result {

@@ -1,5 +1,7 @@
 //! Replays a recorded MoveHistory: the "policy" that re-simulation runs.
 
+use std::sync::Arc;
+
 use crate::world::{MoveHistory, NextActions, Time, WorldView};
 
 use super::Policy;
@@ -7,7 +9,8 @@ use super::Policy;
 /// Returns each recorded entry at its recorded time, and nothing else.
 #[derive(Clone, Debug)]
 pub struct HistoryPlayback {
-    history: MoveHistory,
+    /// Shared, so that a viewer can start many playbacks of one replay cheaply.
+    history: Arc<MoveHistory>,
     next: usize,
     /// Entries whose time passed without the engine asking (the history is inconsistent).
     missed: usize,
@@ -16,9 +19,16 @@ pub struct HistoryPlayback {
 impl HistoryPlayback {
     /// `history` must be in strictly increasing time order.
     pub fn new(history: MoveHistory) -> HistoryPlayback {
+        HistoryPlayback::starting_at(Arc::new(history), 0)
+    }
+    /// A playback whose first entry is the first at or after `time`: the playback's state
+    /// at `time` when the entries before it were played (to resume a
+    /// [`crate::world::Snapshot`]).
+    pub fn starting_at(history: Arc<MoveHistory>, time: Time) -> HistoryPlayback {
+        let next = history.partition_point(|e| e.t < time);
         HistoryPlayback {
             history,
-            next: 0,
+            next,
             missed: 0,
         }
     }

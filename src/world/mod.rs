@@ -25,6 +25,6 @@ pub use environment::{
 pub use knowledge::{EnvironmentInfo, PatchInfo};
 pub use scenario::{
     DEFAULT_TIME_LIMIT, HistoryEntry, MoveHistory, Outcome, Scenario, ScenarioConfig,
-    ScenarioError, Stepping,
+    ScenarioError, Snapshot, Stepping,
 };
 pub use world_state::{CommandCount, WorldState, WorldView, is_valid};

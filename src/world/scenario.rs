@@ -96,6 +96,30 @@ pub struct Outcome {
     pub failures: Vec<Failure>,
 }
 
+/// A running scenario at one time, without its policy and history: enough to go on from there
+/// exactly as the scenario would have (the failure plan keeps its random draws). Viewers keep
+/// these as keyframes to seek in a replay.
+#[derive(Clone, Debug)]
+pub struct Snapshot {
+    world: WorldState,
+    time: Time,
+    failures: Vec<Failure>,
+    plan: FailurePlan,
+    time_limit: Time,
+    stepping: Stepping,
+    decisions: u64,
+    rejected: u64,
+}
+
+impl Snapshot {
+    pub fn time(&self) -> Time {
+        self.time
+    }
+    pub fn world(&self) -> &WorldState {
+        &self.world
+    }
+}
+
 /// A running scenario: a world, a policy, the clock and what has happened so far.
 pub struct Scenario<P> {
     policy: P,
@@ -168,6 +192,48 @@ impl<P: Policy> Scenario<P> {
     pub fn policy(&self) -> &P {
         &self.policy
     }
+    /// Commands that started an action so far.
+    pub fn decisions(&self) -> u64 {
+        self.decisions
+    }
+    /// Commands rejected so far.
+    pub fn rejected(&self) -> u64 {
+        self.rejected
+    }
+
+    /// The scenario's state now, without the policy and the history.
+    pub fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            world: self.world.clone(),
+            time: self.time,
+            failures: self.failures.clone(),
+            plan: self.plan.clone(),
+            time_limit: self.time_limit,
+            stepping: self.stepping,
+            decisions: self.decisions,
+            rejected: self.rejected,
+        }
+    }
+
+    /// Goes on from `snapshot` with `policy`, which must be the policy's state at the
+    /// snapshot's time (for [`crate::policy::HistoryPlayback`]: positioned at that time).
+    /// The history then holds only the entries after the snapshot; failures and counts hold
+    /// everything.
+    pub fn resume(snapshot: Snapshot, policy: P) -> Scenario<P> {
+        Scenario {
+            policy,
+            world: snapshot.world,
+            time: snapshot.time,
+            history: Vec::new(),
+            failures: snapshot.failures,
+            plan: snapshot.plan,
+            time_limit: snapshot.time_limit,
+            stepping: snapshot.stepping,
+            decisions: snapshot.decisions,
+            rejected: snapshot.rejected,
+        }
+    }
+
     /// Complete, or out of time.
     pub fn is_over(&self) -> bool {
         self.world.is_complete() || self.time >= self.time_limit
@@ -176,6 +242,19 @@ impl<P: Policy> Scenario<P> {
     /// Runs one visited time step, then skips the steps in which nothing can change.
     /// Does nothing once the scenario is over.
     pub fn advance(&mut self) {
+        self.advance_capped(Time::MAX);
+    }
+
+    /// Advances until the time is `t` exactly (or the scenario is over), never skipping past
+    /// it: visiting a quiet step changes nothing, so the results are the same.
+    pub fn advance_to(&mut self, t: Time) {
+        while self.time < t && !self.is_over() {
+            self.advance_capped(t);
+        }
+    }
+
+    /// [`Scenario::advance`], skipping no further than `cap`.
+    fn advance_capped(&mut self, cap: Time) {
         if self.is_over() {
             return;
         }
@@ -207,12 +286,12 @@ impl<P: Policy> Scenario<P> {
         }
         self.time = t + 1;
         if self.stepping == Stepping::EventDriven && !self.is_over() {
-            self.skip_quiet_steps();
+            self.skip_quiet_steps(cap);
         }
     }
 
     /// Jumps to the next step in which something can happen.
-    fn skip_quiet_steps(&mut self) {
+    fn skip_quiet_steps(&mut self, cap: Time) {
         let now = self.time;
         let Some(steps) = self.world.steps_to_next_completion() else {
             return;
@@ -225,7 +304,7 @@ impl<P: Policy> Scenario<P> {
         if let Some(w) = self.policy.wake_time(now) {
             target = target.min(w.max(now));
         }
-        target = target.min(self.time_limit);
+        target = target.min(self.time_limit).min(cap);
         if target > now {
             self.world.skip((target - now) as u32);
             self.time = target;

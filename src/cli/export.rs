@@ -1,0 +1,226 @@
+//! `oprc export`: PNG frames (and optionally an animated GIF) of a replay, drawn on the CPU, so
+//! it works with no display (SPEC section 9).
+
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, bail};
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+
+use crate::formats::atomic::write_atomically;
+use crate::formats::replay;
+use crate::render::{CpuRenderer, Image, Layout, Scene, SceneOptions, Timeline, encode_png};
+use crate::world::Time;
+
+#[derive(Args, Debug)]
+pub struct ExportArgs {
+    /// Replay file (.json) written by `oprc run --replay`.
+    replay: PathBuf,
+    /// Folder for the frames (created if missing); frames are named frame_000120.png (the
+    /// time step in the name).
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+    /// A frame every N time steps (the last step is always included).
+    #[arg(long, value_name = "N", conflicts_with = "speed",
+          value_parser = clap::value_parser!(u64).range(1..))]
+    every: Option<Time>,
+    /// First time step to draw.
+    #[arg(long, value_name = "T", default_value_t = 0)]
+    from: Time,
+    /// Last time step to draw (default: the replay's end).
+    #[arg(long, value_name = "T")]
+    to: Option<Time>,
+    /// Image width in pixels.
+    #[arg(long, default_value_t = 1280, value_parser = clap::value_parser!(u32).range(64..=8192))]
+    width: u32,
+    /// Image height in pixels.
+    #[arg(long, default_value_t = 720, value_parser = clap::value_parser!(u32).range(64..=8192))]
+    height: u32,
+    /// Also write an animated GIF of the same frames.
+    #[arg(long, value_name = "FILE")]
+    gif: Option<PathBuf>,
+    /// Frames per second of playback: the GIF's frame rate, and with --speed the step
+    /// between frames.
+    #[arg(long, value_name = "F", default_value_t = 20.0, value_parser = parse_positive)]
+    fps: f64,
+    /// Playback speed in time steps per second: a frame every speed/fps steps.
+    #[arg(long, value_name = "S", value_parser = parse_positive)]
+    speed: Option<f64>,
+}
+
+fn parse_positive(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        _ => Err("expected a positive number, e.g. 20".to_string()),
+    }
+}
+
+/// The time steps to draw: `from`, `from + every`, … up to `to`, and `to` itself.
+pub fn frame_times(from: Time, to: Time, every: Time) -> Vec<Time> {
+    let every = every.max(1);
+    let mut times: Vec<Time> = (from..=to).step_by(every as usize).collect();
+    if times.last() != Some(&to) {
+        times.push(to);
+    }
+    times
+}
+
+/// File name of the frame at `t`, zero-padded to `digits` so names sort by time.
+pub fn frame_name(t: Time, digits: usize) -> String {
+    format!("frame_{t:0digits$}.png")
+}
+
+/// Frames drawn and encoded together: enough to keep every core busy, few enough that the
+/// GIF frames waiting to be written stay small.
+const BATCH: usize = 64;
+
+pub fn run(args: ExportArgs) -> anyhow::Result<i32> {
+    let replay = replay::read(&args.replay)?;
+    let timeline =
+        Timeline::new(&replay).with_context(|| format!("replay {}", args.replay.display()))?;
+    let end = timeline.end();
+    let to = args.to.unwrap_or(end);
+    if to > end {
+        bail!(
+            "--to {to} is after the replay's end at t = {end}; leave --to out to export up to \
+             the end"
+        );
+    }
+    if args.from > to {
+        bail!("--from {} is after --to {to}; nothing to export", args.from);
+    }
+    let every = match (args.every, args.speed) {
+        (Some(n), _) => n,
+        (None, Some(speed)) => ((speed / args.fps).round() as Time).max(1),
+        (None, None) => 1,
+    };
+    let times = frame_times(args.from, to, every);
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("cannot create folder {}", args.out.display()))?;
+    let digits = end.to_string().len().max(6);
+    let layout = Layout::new(args.width, args.height);
+    let mut gif = match &args.gif {
+        Some(path) => Some(GifWriter::create(path, &layout, args.fps)?),
+        None => None,
+    };
+
+    let progress = ProgressBar::new(times.len() as u64);
+    progress.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} frames, {per_sec}, eta {eta}")
+            .expect("the template is valid"),
+    );
+    for batch in times.chunks(BATCH) {
+        let frames = timeline.frames_at(batch);
+        let want_gif = gif.is_some();
+        let drawn: Vec<anyhow::Result<Option<gif::Frame<'static>>>> = frames
+            .par_iter()
+            .map_init(CpuRenderer::new, |renderer, frame| {
+                let scene = Scene::of(frame, &layout, &SceneOptions::default());
+                let image = renderer.render(&scene);
+                let path = args.out.join(frame_name(frame.time, digits));
+                write_atomically(&path, &encode_png(&image))
+                    .with_context(|| format!("cannot write frame {}", path.display()))?;
+                progress.inc(1);
+                Ok(want_gif.then(|| gif_frame(image, args.fps)))
+            })
+            .collect();
+        for result in drawn {
+            if let (Some(frame), Some(gif)) = (result?, gif.as_mut()) {
+                gif.write(&frame)?;
+            }
+        }
+    }
+    progress.finish_and_clear();
+    if let Some(gif) = gif {
+        gif.finish()?;
+    }
+    let mut summary = format!(
+        "wrote {} frames to {} (t = {} to {to}, every {every} steps)\n",
+        times.len(),
+        args.out.display(),
+        args.from
+    );
+    if let Some(path) = &args.gif {
+        summary.push_str(&format!("wrote {}\n", path.display()));
+    }
+    super::emit(&summary)?;
+    Ok(0)
+}
+
+/// Quantizes one image for the GIF (the slow part, so it runs in parallel).
+fn gif_frame(mut image: Image, fps: f64) -> gif::Frame<'static> {
+    let mut frame = gif::Frame::from_rgba_speed(
+        image.width as u16,
+        image.height as u16,
+        &mut image.rgba,
+        GIF_QUANTIZER_SPEED,
+    );
+    frame.delay = (100.0 / fps).round().clamp(1.0, 65535.0) as u16;
+    frame
+}
+
+/// NeuQuant speed (1 best, 30 fastest): our pictures have few colours, so fast is enough.
+const GIF_QUANTIZER_SPEED: i32 = 20;
+
+/// An animated GIF written to a temporary file and renamed into place when finished, so an
+/// interrupted export leaves no truncated GIF.
+struct GifWriter {
+    encoder: gif::Encoder<BufWriter<tempfile::NamedTempFile>>,
+    path: PathBuf,
+}
+
+impl GifWriter {
+    fn create(path: &Path, layout: &Layout, _fps: f64) -> anyhow::Result<GifWriter> {
+        if layout.width > u16::MAX as u32 || layout.height > u16::MAX as u32 {
+            bail!("a GIF is at most 65535 pixels wide and high");
+        }
+        let dir = match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p,
+            _ => Path::new("."),
+        };
+        let tmp = tempfile::Builder::new()
+            .prefix(".oprc-")
+            .suffix(".tmp")
+            .tempfile_in(dir)
+            .map_err(|e| anyhow::anyhow!("{e}"))
+            .with_context(|| format!("cannot write GIF {}", path.display()))?;
+        let mut encoder = gif::Encoder::new(
+            BufWriter::new(tmp),
+            layout.width as u16,
+            layout.height as u16,
+            &[],
+        )
+        .with_context(|| format!("cannot write GIF {}", path.display()))?;
+        encoder
+            .set_repeat(gif::Repeat::Infinite)
+            .with_context(|| format!("cannot write GIF {}", path.display()))?;
+        Ok(GifWriter {
+            encoder,
+            path: path.to_path_buf(),
+        })
+    }
+
+    fn write(&mut self, frame: &gif::Frame<'_>) -> anyhow::Result<()> {
+        self.encoder
+            .write_frame(frame)
+            .with_context(|| format!("cannot write GIF {}", self.path.display()))
+    }
+
+    fn finish(self) -> anyhow::Result<()> {
+        let context = || format!("cannot write GIF {}", self.path.display());
+        let tmp = self
+            .encoder
+            .into_inner()
+            .with_context(context)?
+            .into_inner()
+            .map_err(|e| anyhow::anyhow!("{}", e.error()))
+            .with_context(context)?;
+        tmp.as_file().sync_all().with_context(context)?;
+        tmp.persist(&self.path)
+            .map_err(|e| anyhow::anyhow!("{}", e.error))
+            .with_context(context)?;
+        Ok(())
+    }
+}
