@@ -9,7 +9,7 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
-use crate::formats::atomic::write_atomically;
+use crate::formats::atomic::write_atomically_unsynced;
 use crate::formats::replay;
 use crate::render::{CpuRenderer, Image, Layout, Scene, SceneOptions, Timeline, encode_png};
 use crate::world::Time;
@@ -120,7 +120,7 @@ pub fn run(args: ExportArgs) -> anyhow::Result<i32> {
                 let scene = Scene::of(frame, &layout, &SceneOptions::default());
                 let image = renderer.render(&scene);
                 let path = args.out.join(frame_name(frame.time, digits));
-                write_atomically(&path, &encode_png(&image))
+                write_atomically_unsynced(&path, &encode_png(&image))
                     .with_context(|| format!("cannot write frame {}", path.display()))?;
                 progress.inc(1);
                 Ok(want_gif.then(|| gif_frame(image, args.fps)))

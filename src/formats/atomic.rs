@@ -6,6 +6,17 @@ use std::path::Path;
 
 /// Writes `contents` to `path` atomically.
 pub fn write_atomically(path: &Path, contents: &[u8]) -> std::io::Result<()> {
+    write(path, contents, true)
+}
+
+/// As [`write_atomically`] without waiting for the disk: a reader still never sees a half
+/// written file, but a machine crash may lose it. For output that is cheap to make again and
+/// written by the thousand (exported frames), where one flush per file would dominate.
+pub fn write_atomically_unsynced(path: &Path, contents: &[u8]) -> std::io::Result<()> {
+    write(path, contents, false)
+}
+
+fn write(path: &Path, contents: &[u8], sync: bool) -> std::io::Result<()> {
     let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),
@@ -26,7 +37,9 @@ pub fn write_atomically(path: &Path, contents: &[u8]) -> std::io::Result<()> {
             )
         })?;
     tmp.write_all(contents)?;
-    tmp.as_file().sync_all()?;
+    if sync {
+        tmp.as_file().sync_all()?;
+    }
     tmp.persist(path).map_err(|e| e.error)?;
     Ok(())
 }

@@ -11,7 +11,8 @@ use crate::world::{
     Failure, PatchInfo, Time, WorldState,
 };
 
-/// Everything drawn at one time step.
+/// Everything drawn at one time step: the world as the policy sees it at `time` (after the
+/// failures of that time, before its decisions).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Frame {
     /// The time step: the state after `time` steps (0 is deployment).
@@ -180,6 +181,22 @@ impl Frame {
             decisions,
             env,
             info,
+        }
+    }
+
+    /// Moves the drones that `failures` (those that happened) fail at this frame's time to
+    /// the failed ones: the engine applies them at the start of the step from `time`, so a
+    /// world stopped at `time` still holds them, but they are failed from `time` on.
+    pub fn apply_failures_due(&mut self, failures: &[Failure]) {
+        for f in failures.iter().filter(|f| f.t == self.time) {
+            if let Some(i) = self.drones.iter().position(|d| d.drone == f.drone) {
+                let d = self.drones.remove(i);
+                self.failed.push(FailedDrone {
+                    drone: d.drone,
+                    at: d.position(),
+                    t: f.t,
+                });
+            }
         }
     }
 

@@ -5,7 +5,9 @@ use std::sync::Arc;
 
 use crate::formats::replay::{Replay, ReplayError};
 use crate::policy::HistoryPlayback;
-use crate::world::{Environment, MoveHistory, Scenario, ScenarioConfig, Snapshot, Stepping, Time};
+use crate::world::{
+    Environment, Failure, MoveHistory, Scenario, ScenarioConfig, Snapshot, Stepping, Time,
+};
 
 use super::frame::Frame;
 
@@ -41,6 +43,8 @@ pub struct Timeline {
     interval: Time,
     end: Time,
     completed: bool,
+    /// Every failure that happened, in time order.
+    failures: Vec<Failure>,
     events: Vec<Event>,
 }
 
@@ -95,7 +99,9 @@ impl Timeline {
             });
         }
         events.sort_unstable();
+        let failures = scenario.failures().to_vec();
         Ok(Timeline {
+            failures,
             env,
             history,
             keyframes,
@@ -139,15 +145,24 @@ impl Timeline {
     /// The frame at `t` (clamped to `0..=end`), re-simulated from the keyframe at or
     /// before it.
     pub fn frame_at(&self, t: Time) -> Frame {
-        let scenario = self.scenario_at(t);
-        let world = scenario.world();
-        Frame::from_world(
-            world,
+        self.frame_of(&self.scenario_at(t))
+    }
+
+    /// Every failure that happened, in time order.
+    pub fn failures(&self) -> &[Failure] {
+        &self.failures
+    }
+
+    fn frame_of(&self, s: &Scenario<HistoryPlayback>) -> Frame {
+        let mut frame = Frame::from_world(
+            s.world(),
             Arc::clone(&self.env),
-            scenario.time(),
-            scenario.failures(),
-            scenario.decisions(),
-        )
+            s.time(),
+            s.failures(),
+            s.decisions(),
+        );
+        frame.apply_failures_due(&self.failures);
+        frame
     }
 
     /// The frames at each of `times` (any order), each re-simulated from its keyframe.
@@ -165,13 +180,7 @@ impl Timeline {
             }
             let s = current.as_mut().expect("set just above");
             s.advance_to(t);
-            frames.push(Frame::from_world(
-                s.world(),
-                Arc::clone(&self.env),
-                s.time(),
-                s.failures(),
-                s.decisions(),
-            ));
+            frames.push(self.frame_of(s));
         }
         frames
     }
