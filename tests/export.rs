@@ -1,0 +1,224 @@
+//! `oprc export` (SPEC section 9): frame names and counts, --every/--from/--to, the last step
+//! always included, the GIF, the pixels of exported frames, and one-line errors.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use oprc::render::{Layout, decode_png, palette};
+
+const OPRC: &str = env!("CARGO_BIN_EXE_oprc");
+const HSFP: &str = "1:Ascend 1:NE 1:Descend";
+
+struct Run {
+    ok: bool,
+    stdout: String,
+    stderr: String,
+}
+
+fn oprc(args: &[&str]) -> Run {
+    let out = Command::new(OPRC).args(args).output().expect("oprc starts");
+    Run {
+        ok: out.status.success(),
+        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+    }
+}
+
+/// A replay of High Sweep First on the thesis's 3×3 map (coverage time 34).
+fn hsfp_replay(dir: &Path) -> PathBuf {
+    let path = dir.join("hsfp.json");
+    let run = oprc(&[
+        "run",
+        "environments/thesis-fig3-1-3x3.env",
+        "--script",
+        HSFP,
+        "--replay",
+        path.to_str().unwrap(),
+    ]);
+    assert!(run.ok, "{}", run.stderr);
+    path
+}
+
+fn names(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+fn export(replay: &Path, out: &Path, extra: &[&str]) -> Run {
+    let mut args = vec![
+        "export",
+        replay.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--width",
+        "320",
+        "--height",
+        "180",
+    ];
+    args.extend_from_slice(extra);
+    oprc(&args)
+}
+
+#[test]
+fn export_every_10_writes_frames_named_by_time_and_always_the_last_step() {
+    let tmp = tempfile::tempdir().unwrap();
+    let replay = hsfp_replay(tmp.path());
+    let out = tmp.path().join("frames");
+    let run = export(&replay, &out, &["--every", "10"]);
+    assert!(run.ok, "{}", run.stderr);
+    assert_eq!(
+        names(&out),
+        [
+            "frame_000000.png",
+            "frame_000010.png",
+            "frame_000020.png",
+            "frame_000030.png",
+            "frame_000034.png"
+        ]
+    );
+    assert_eq!(
+        run.stdout,
+        format!(
+            "wrote 5 frames to {} (t = 0 to 34, every 10 steps)\n",
+            out.display()
+        )
+    );
+    let png = std::fs::read(out.join("frame_000034.png")).unwrap();
+    let image = decode_png(&png).unwrap();
+    assert_eq!((image.width, image.height), (320, 180));
+}
+
+#[test]
+fn export_by_default_writes_every_step() {
+    let tmp = tempfile::tempdir().unwrap();
+    let replay = hsfp_replay(tmp.path());
+    let out = tmp.path().join("frames");
+    assert!(export(&replay, &out, &[]).ok);
+    let all = names(&out);
+    assert_eq!(all.len(), 35);
+    assert_eq!(all[0], "frame_000000.png");
+    assert_eq!(all[34], "frame_000034.png");
+}
+
+#[test]
+fn export_from_to_and_every_choose_the_times() {
+    let tmp = tempfile::tempdir().unwrap();
+    let replay = hsfp_replay(tmp.path());
+    let out = tmp.path().join("frames");
+    let run = export(&replay, &out, &["--from", "5", "--to", "21", "--every", "8"]);
+    assert!(run.ok, "{}", run.stderr);
+    assert_eq!(
+        names(&out),
+        ["frame_000005.png", "frame_000013.png", "frame_000021.png"]
+    );
+    let out2 = tmp.path().join("one");
+    assert!(export(&replay, &out2, &["--from", "34"]).ok);
+    assert_eq!(names(&out2), ["frame_000034.png"]);
+    // --speed 100 steps/s at --fps 10: a frame every 10 steps.
+    let out3 = tmp.path().join("speed");
+    assert!(export(&replay, &out3, &["--speed", "100", "--fps", "10"]).ok);
+    assert_eq!(names(&out3).len(), 5);
+}
+
+#[test]
+fn export_writes_an_animated_gif_with_one_frame_per_png() {
+    let tmp = tempfile::tempdir().unwrap();
+    let replay = hsfp_replay(tmp.path());
+    let out = tmp.path().join("frames");
+    let gif_path = tmp.path().join("anim.gif");
+    let run = export(
+        &replay,
+        &out,
+        &["--every", "10", "--gif", gif_path.to_str().unwrap(), "--fps", "5"],
+    );
+    assert!(run.ok, "{}", run.stderr);
+    assert!(run.stdout.ends_with(&format!("wrote {}\n", gif_path.display())));
+    let file = std::fs::File::open(&gif_path).unwrap();
+    let mut options = gif::DecodeOptions::new();
+    options.set_color_output(gif::ColorOutput::RGBA);
+    let mut decoder = options.read_info(file).unwrap();
+    assert_eq!((decoder.width(), decoder.height()), (320, 180));
+    let mut frames = 0;
+    while let Some(frame) = decoder.read_next_frame().unwrap() {
+        assert_eq!(frame.delay, 20, "5 frames per second");
+        frames += 1;
+    }
+    assert_eq!(frames, 5);
+    // No temporary file is left beside it.
+    assert_eq!(names(tmp.path()), ["anim.gif", "frames", "hsfp.json"]);
+}
+
+#[test]
+fn exported_frames_have_the_map_colours_where_the_layout_puts_the_cells() {
+    let tmp = tempfile::tempdir().unwrap();
+    let replay = hsfp_replay(tmp.path());
+    let out = tmp.path().join("frames");
+    let run = oprc(&[
+        "export",
+        replay.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--from",
+        "34",
+    ]);
+    assert!(run.ok, "{}", run.stderr);
+    let image = decode_png(&std::fs::read(out.join("frame_000034.png")).unwrap()).unwrap();
+    let env = oprc::formats::env_file::parse("LLL\nLHL\nLLL\n").unwrap();
+    let [truth, known] = Layout::new(1280, 720).maps(env.grid());
+    let rgb = |c: oprc::render::Color| [c.r, c.g, c.b];
+    let at = |p| {
+        let c = image.at(p).unwrap();
+        [c.r, c.g, c.b]
+    };
+    assert_eq!(at(truth.cell_rect((1, 1)).center()), rgb(palette::CLOSE));
+    assert_eq!(at(truth.cell_rect((0, 0)).center()), rgb(palette::FAR));
+    assert_eq!(at(known.cell_rect((2, 2)).center()), rgb(palette::FAR));
+    assert_eq!(at(known.cell_square((1, 1)).center()), rgb(palette::DRONE_BODY));
+}
+
+#[test]
+fn bad_export_input_gives_one_line_and_a_non_zero_exit() {
+    let tmp = tempfile::tempdir().unwrap();
+    let replay = hsfp_replay(tmp.path());
+    let out = tmp.path().join("frames");
+    let not_json = tmp.path().join("bad.json");
+    std::fs::write(&not_json, "{ nope").unwrap();
+    let blocker = tmp.path().join("file");
+    std::fs::write(&blocker, "").unwrap();
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (vec!["--to".into(), "99".into()], "is after the replay's end at t = 34"),
+        (
+            vec!["--from".into(), "20".into(), "--to".into(), "10".into()],
+            "--from 20 is after --to 10",
+        ),
+        (vec!["--every".into(), "0".into()], "--every"),
+        (vec!["--width".into(), "10".into()], "--width"),
+        (vec!["--fps".into(), "0".into()], "positive number"),
+        (
+            vec!["--every".into(), "3".into(), "--speed".into(), "10".into()],
+            "cannot be used with",
+        ),
+    ];
+    for (extra, expected) in cases {
+        let extra: Vec<&str> = extra.iter().map(String::as_str).collect();
+        let run = export(&replay, &out, &extra);
+        assert!(!run.ok, "{extra:?}");
+        assert_eq!(run.stderr.lines().count(), 1, "{extra:?}: {}", run.stderr);
+        assert!(run.stderr.contains(expected), "{extra:?}: {}", run.stderr);
+        assert!(run.stdout.is_empty());
+    }
+    for (replay, out, expected) in [
+        (not_json.clone(), out.clone(), "not valid JSON"),
+        (tmp.path().join("missing.json"), out.clone(), "cannot read replay"),
+        (replay.clone(), blocker.join("sub"), "cannot create folder"),
+    ] {
+        let run = export(&replay, &out, &[]);
+        assert!(!run.ok);
+        assert_eq!(run.stderr.lines().count(), 1, "{}", run.stderr);
+        assert!(run.stderr.contains(expected), "{}", run.stderr);
+    }
+}
