@@ -109,7 +109,11 @@ fn export_from_to_and_every_choose_the_times() {
     let tmp = tempfile::tempdir().unwrap();
     let replay = hsfp_replay(tmp.path());
     let out = tmp.path().join("frames");
-    let run = export(&replay, &out, &["--from", "5", "--to", "21", "--every", "8"]);
+    let run = export(
+        &replay,
+        &out,
+        &["--from", "5", "--to", "21", "--every", "8"],
+    );
     assert!(run.ok, "{}", run.stderr);
     assert_eq!(
         names(&out),
@@ -133,10 +137,20 @@ fn export_writes_an_animated_gif_with_one_frame_per_png() {
     let run = export(
         &replay,
         &out,
-        &["--every", "10", "--gif", gif_path.to_str().unwrap(), "--fps", "5"],
+        &[
+            "--every",
+            "10",
+            "--gif",
+            gif_path.to_str().unwrap(),
+            "--fps",
+            "5",
+        ],
     );
     assert!(run.ok, "{}", run.stderr);
-    assert!(run.stdout.ends_with(&format!("wrote {}\n", gif_path.display())));
+    assert!(
+        run.stdout
+            .ends_with(&format!("wrote {}\n", gif_path.display()))
+    );
     let file = std::fs::File::open(&gif_path).unwrap();
     let mut options = gif::DecodeOptions::new();
     options.set_color_output(gif::ColorOutput::RGBA);
@@ -177,7 +191,10 @@ fn exported_frames_have_the_map_colours_where_the_layout_puts_the_cells() {
     assert_eq!(at(truth.cell_rect((1, 1)).center()), rgb(palette::CLOSE));
     assert_eq!(at(truth.cell_rect((0, 0)).center()), rgb(palette::FAR));
     assert_eq!(at(known.cell_rect((2, 2)).center()), rgb(palette::FAR));
-    assert_eq!(at(known.cell_square((1, 1)).center()), rgb(palette::DRONE_BODY));
+    assert_eq!(
+        at(known.cell_square((1, 1)).center()),
+        rgb(palette::DRONE_BODY)
+    );
 }
 
 #[test]
@@ -190,7 +207,10 @@ fn bad_export_input_gives_one_line_and_a_non_zero_exit() {
     let blocker = tmp.path().join("file");
     std::fs::write(&blocker, "").unwrap();
     let cases: Vec<(Vec<String>, &str)> = vec![
-        (vec!["--to".into(), "99".into()], "is after the replay's end at t = 34"),
+        (
+            vec!["--to".into(), "99".into()],
+            "is after the replay's end at t = 34",
+        ),
         (
             vec!["--from".into(), "20".into(), "--to".into(), "10".into()],
             "--from 20 is after --to 10",
@@ -213,7 +233,11 @@ fn bad_export_input_gives_one_line_and_a_non_zero_exit() {
     }
     for (replay, out, expected) in [
         (not_json.clone(), out.clone(), "not valid JSON"),
-        (tmp.path().join("missing.json"), out.clone(), "cannot read replay"),
+        (
+            tmp.path().join("missing.json"),
+            out.clone(),
+            "cannot read replay",
+        ),
         (replay.clone(), blocker.join("sub"), "cannot create folder"),
     ] {
         let run = export(&replay, &out, &[]);
