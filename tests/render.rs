@@ -547,3 +547,47 @@ fn rendered_frames_show_everything_fully_observed_at_t_34() {
         rgb(palette::DRONE_BODY)
     );
 }
+
+// ---------------------------------------------------------------- world::Snapshot
+
+#[test]
+fn a_scenario_resumed_from_a_snapshot_ends_as_the_uninterrupted_one_dropout_included() {
+    let text =
+        std::fs::read_to_string("../shared/datasets/oprc_env/nominal/testMixed1.env").unwrap();
+    let env = Arc::new(env_file::parse(&text).unwrap());
+    let config = ScenarioConfig {
+        drones: 6,
+        seed: 3,
+        dropout: 0.003,
+        time_limit: 4000,
+        ..ScenarioConfig::default()
+    };
+    let spec = PolicySpec::named("random");
+    let ctx = PolicyContext { drones: 6, seed: 3 };
+    let straight = Scenario::new(Arc::clone(&env), build(&spec, &ctx).unwrap(), &config)
+        .unwrap()
+        .run()
+        .0;
+    assert!(straight.failures.len() >= 3, "{:?}", straight.failures);
+    let straight_replay = Replay::record(&env, &config, spec.clone(), &straight);
+    // Run to t = 1234 exactly, snapshot, and go on from the snapshot with the playback of the
+    // rest of the history (the random policy's own state is not in a snapshot).
+    let playback = HistoryPlayback::new(straight.history.clone());
+    let mut first = Scenario::new(Arc::clone(&env), playback, &config).unwrap();
+    first.advance_to(1234);
+    assert_eq!(first.time(), 1234);
+    let rest = HistoryPlayback::starting_at(Arc::new(straight.history.clone()), 1234);
+    let (resumed, _) = Scenario::resume(first.snapshot(), rest).run();
+    assert_eq!(resumed.time, straight.time);
+    assert_eq!(resumed.completed, straight.completed);
+    assert_eq!(resumed.failures, straight.failures);
+    assert_eq!(resumed.decisions, straight.decisions);
+    let later: Vec<_> = straight
+        .history
+        .iter()
+        .filter(|e| e.t >= 1234)
+        .cloned()
+        .collect();
+    assert_eq!(resumed.history, later);
+    assert_eq!(straight_replay.failures, straight.failures);
+}
