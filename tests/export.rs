@@ -156,10 +156,35 @@ fn export_writes_an_animated_gif_with_one_frame_per_png() {
     options.set_color_output(gif::ColorOutput::RGBA);
     let mut decoder = options.read_info(file).unwrap();
     assert_eq!((decoder.width(), decoder.height()), (320, 180));
+    let env = oprc::formats::env_file::parse("LLL\nLHL\nLLL\n").unwrap();
+    let maps = Layout::new(320, 180).maps(env.grid());
     let mut frames = 0;
     while let Some(frame) = decoder.read_next_frame().unwrap() {
         assert_eq!(frame.delay, 20, "5 frames per second");
+        // The fixed palette keeps every map colour exact: the GIF frame equals the PNG one
+        // in every cell of both maps (at the middle of its lower edge, away from the `?`,
+        // the drone's cross and its id, whose anti-aliased edges the palette approximates).
+        let t = [0, 10, 20, 30, 34][frames];
         frames += 1;
+        if t == 20 || t == 30 {
+            // A drone in motion is drawn at fractional pixels: its edges blend into colours
+            // the palette only approximates.
+            continue;
+        }
+        let png =
+            decode_png(&std::fs::read(out.join(format!("frame_{t:06}.png"))).unwrap()).unwrap();
+        for map in &maps {
+            for (pos, _) in env.patches() {
+                let r = map.cell_rect(pos);
+                let (x, y) = (r.center().x as usize, (r.y + r.h) as usize - 2);
+                let i = 4 * (y * 320 + x);
+                assert_eq!(
+                    &frame.buffer[i..i + 3],
+                    &png.rgba[i..i + 3],
+                    "t {t} {pos:?}"
+                );
+            }
+        }
     }
     assert_eq!(frames, 5);
     // No temporary file is left beside it.

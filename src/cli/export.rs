@@ -11,7 +11,9 @@ use rayon::prelude::*;
 
 use crate::formats::atomic::write_atomically_unsynced;
 use crate::formats::replay;
-use crate::render::{CpuRenderer, Image, Layout, Scene, SceneOptions, Timeline, encode_png};
+use crate::render::{
+    CpuRenderer, Image, IndexedPalette, Layout, Scene, SceneOptions, Timeline, encode_png,
+};
 use crate::world::Time;
 
 #[derive(Args, Debug)]
@@ -149,20 +151,14 @@ pub fn run(args: ExportArgs) -> anyhow::Result<i32> {
     Ok(0)
 }
 
-/// Quantizes one image for the GIF (the slow part, so it runs in parallel).
-fn gif_frame(mut image: Image, fps: f64) -> gif::Frame<'static> {
-    let mut frame = gif::Frame::from_rgba_speed(
-        image.width as u16,
-        image.height as u16,
-        &mut image.rgba,
-        GIF_QUANTIZER_SPEED,
-    );
+/// One image as a GIF frame in the fixed palette (the encoder's global one).
+fn gif_frame(image: Image, fps: f64) -> gif::Frame<'static> {
+    let pixels = IndexedPalette::get().indices(&image);
+    let mut frame =
+        gif::Frame::from_indexed_pixels(image.width as u16, image.height as u16, pixels, None);
     frame.delay = (100.0 / fps).round().clamp(1.0, 65535.0) as u16;
     frame
 }
-
-/// NeuQuant speed (1 best, 30 fastest): our pictures have few colours, so fast is enough.
-const GIF_QUANTIZER_SPEED: i32 = 20;
 
 /// An animated GIF written to a temporary file and renamed into place when finished, so an
 /// interrupted export leaves no truncated GIF.
@@ -190,7 +186,7 @@ impl GifWriter {
             BufWriter::new(tmp),
             layout.width as u16,
             layout.height as u16,
-            &[],
+            &IndexedPalette::get().bytes(),
         )
         .with_context(|| format!("cannot write GIF {}", path.display()))?;
         encoder

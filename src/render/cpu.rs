@@ -269,6 +269,15 @@ fn fill_rect(pixmap: &mut Pixmap, rect: Rect, color: Color) {
     }
 }
 
+/// `top` drawn over an opaque `below` exactly as [`CpuRenderer`] blends a translucent rect.
+pub fn blend_over(top: Color, below: Color) -> Color {
+    let mut pixmap = Pixmap::new(1, 1).expect("1×1 is a valid size");
+    pixmap.fill(tiny_skia::Color::from_rgba8(below.r, below.g, below.b, 255));
+    fill_rect(&mut pixmap, Rect::new(0.0, 0.0, 1.0, 1.0), top);
+    let p = pixmap.pixel(0, 0).expect("inside").demultiply();
+    Color::rgb(p.red(), p.green(), p.blue())
+}
+
 /// PNG bytes of `image`, at a fast compression setting (export speed matters more than size).
 pub fn encode_png(image: &Image) -> Vec<u8> {
     let mut out = Vec::with_capacity(image.rgba.len() / 8);

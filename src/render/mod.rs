@@ -9,11 +9,13 @@
 pub mod cpu;
 pub mod font;
 pub mod frame;
+pub mod indexed;
 pub mod scene;
 pub mod timeline;
 
 pub use cpu::{CpuRenderer, Image, decode_png, encode_png};
 pub use frame::{Coverage, DroneFrame, FailedDrone, Frame};
+pub use indexed::IndexedPalette;
 pub use scene::{
     Anchor, Color, Command, Layout, MapArea, Point, Rect, Scene, SceneOptions, palette,
 };
