@@ -139,8 +139,9 @@ pub fn run(args: ExportArgs) -> anyhow::Result<i32> {
         gif.finish()?;
     }
     let mut summary = format!(
-        "wrote {} frames to {} (t = {} to {to}, every {every} steps)\n",
+        "wrote {} frame{} to {} (t = {} to {to}, every {every} steps)\n",
         times.len(),
+        if times.len() == 1 { "" } else { "s" },
         args.out.display(),
         args.from
     );
