@@ -117,3 +117,58 @@ fn draw_and_encode(name: &str) {
         bytes / n / 1024
     );
 }
+
+#[test]
+#[ignore = "a measurement; run with --release --ignored --nocapture"]
+fn building_the_scene_of_200x200_cells_with_20_drones() {
+    let mut text = String::new();
+    for y in 0..200 {
+        for x in 0..200 {
+            text.push(if (x * 7 + y * 13) % 5 == 0 { 'H' } else { 'L' });
+        }
+        text.push('\n');
+    }
+    let env = env_file::parse(&text).unwrap();
+    let config = ScenarioConfig {
+        drones: 20,
+        time_limit: 2000,
+        ..ScenarioConfig::default()
+    };
+    let spec = PolicySpec::named("random");
+    let policy = build(
+        &spec,
+        &PolicyContext {
+            drones: 20,
+            seed: 0,
+        },
+    )
+    .unwrap();
+    let (outcome, _) = Scenario::new(Arc::new(env.clone()), policy, &config)
+        .unwrap()
+        .run();
+    let replay = Replay::record(&env, &config, spec, &outcome);
+    let timeline = Timeline::new(&replay).unwrap();
+    let layout = Layout::new(1280, 720);
+    let mut renderer = CpuRenderer::new();
+    let (mut frame_ms, mut scene_ms, mut draw_ms) = (vec![], vec![], vec![]);
+    let mut commands = 0;
+    for t in (0..=2000).step_by(40) {
+        let clock = Instant::now();
+        let frame = timeline.frame_at(t);
+        frame_ms.push(ms(clock));
+        let clock = Instant::now();
+        let scene = Scene::of(&frame, &layout, &SceneOptions::default());
+        scene_ms.push(ms(clock));
+        commands = scene.commands.len();
+        let clock = Instant::now();
+        renderer.render(&scene);
+        draw_ms.push(ms(clock));
+    }
+    println!(
+        "200x200 cells, 20 drones, 1280x720: {commands} commands; medians: frame_at {:.3} ms, \
+         scene {:.3} ms, CPU draw {:.3} ms",
+        median(frame_ms),
+        median(scene_ms),
+        median(draw_ms)
+    );
+}
