@@ -24,7 +24,7 @@ pub struct ExportArgs {
     /// time step in the name).
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
-    /// A frame every N time steps (the last step is always included).
+    /// A frame every N time steps (default 1; the last step is always included).
     #[arg(long, value_name = "N", conflicts_with = "speed",
           value_parser = clap::value_parser!(u64).range(1..))]
     every: Option<Time>,
