@@ -29,6 +29,9 @@
 //! - `resimulate_event_driven_5` / `resimulate_every_step_5`: the first five maps, re-simulated
 //!   event-driven and step by step, for the ratio.
 //!
+//! `OPRC_BENCH_CLOCK=cpu cargo bench --bench engine` measures the same benchmarks in thread CPU
+//! time (group `engine_cpu`) instead of wall time: use it when other work shares the machine.
+//!
 //! Set-up (not timed) prints the totals (scenarios, decisions, simulated time steps) and, at
 //! the end, a table of derived figures from criterion's median estimates.
 
@@ -36,8 +39,10 @@ use std::fs;
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+use std::sync::OnceLock;
 use std::time::{Duration, Instant, SystemTime};
 
+use criterion::measurement::{Measurement, ValueFormatter, WallTime};
 use criterion::{Criterion, Throughput};
 use oprc::formats::env_file;
 use oprc::formats::replay::Replay;
@@ -47,6 +52,8 @@ use oprc::world::{Environment, Outcome, Scenario, ScenarioConfig, Stepping};
 const DRONES: u32 = 3;
 const TIME_LIMIT: oprc::world::Time = 20_000;
 const GROUP: &str = "engine";
+/// The same benchmarks measured in thread CPU time.
+const GROUP_CPU: &str = "engine_cpu";
 /// Maps used for the step-by-step ratio.
 const FEW: usize = 5;
 
@@ -224,121 +231,203 @@ fn main() {
         &few,
     );
 
-    let mut c = Criterion::default()
-        .sample_size(10)
+    let cpu = std::env::var("OPRC_BENCH_CLOCK").is_ok_and(|v| v == "cpu");
+    let group = if cpu {
+        println!("engine bench: measuring thread CPU time (OPRC_BENCH_CLOCK=cpu)");
+        let mut c = configure(Criterion::default().with_measurement(ThreadCpuTime));
+        run_benches(&mut c, GROUP_CPU, thread_cpu_now, &cases, &all, &few);
+        c.final_summary();
+        GROUP_CPU
+    } else {
+        let mut c = configure(Criterion::default());
+        run_benches(&mut c, GROUP, wall_now, &cases, &all, &few);
+        c.final_summary();
+        GROUP
+    };
+    print_derived(group, started, &all, &few);
+}
+
+/// Modest measurement times: the machine is small and shared.
+fn configure<M: Measurement>(c: Criterion<M>) -> Criterion<M> {
+    c.sample_size(10)
         .warm_up_time(Duration::from_secs(2))
         .measurement_time(Duration::from_secs(8))
-        .configure_from_args();
-    {
-        let mut g = c.benchmark_group(GROUP);
-        g.throughput(Throughput::Elements(all.decisions));
+        .configure_from_args()
+}
 
-        g.bench_function("resimulate_event_driven", |b| {
-            b.iter(|| resimulate_all(&cases, Stepping::EventDriven))
-        });
+/// Every benchmark, measured with `M`; `now` reads the same clock for `iter_custom`.
+fn run_benches<M: Measurement<Value = Duration>>(
+    c: &mut Criterion<M>,
+    group: &str,
+    now: fn() -> Duration,
+    cases: &[Case],
+    all: &Totals,
+    few: &Totals,
+) {
+    let mut g = c.benchmark_group(group);
+    g.throughput(Throughput::Elements(all.decisions));
 
-        // Per scenario, only `Scenario::new(..).run()` is timed: the history is cloned before
-        // and the outcome dropped after the clock. Scenarios run one after the other as in
-        // `resimulate_event_driven`, so the allocator sees the same pattern (`iter_batched`
-        // would hold every input and output of a batch in memory at once, tens of MB, and
-        // measure page faults).
-        g.bench_function("engine_event_driven", |b| {
-            b.iter_custom(|iters| {
-                let mut timed = Duration::ZERO;
-                for _ in 0..iters {
-                    for case in &cases {
-                        let pb = HistoryPlayback::new(case.replay.history.clone());
-                        let clock = Instant::now();
-                        let out = Scenario::new(Arc::clone(&case.env), pb, &case.replay_config)
+    g.bench_function("resimulate_event_driven", |b| {
+        b.iter(|| resimulate_all(cases, Stepping::EventDriven))
+    });
+
+    // Per scenario, only `Scenario::new(..).run()` is timed: the history is cloned before and
+    // the outcome dropped after the clock. Scenarios run one after the other as in
+    // `resimulate_event_driven`, so the allocator sees the same pattern (`iter_batched` would
+    // hold every input and output of a batch in memory at once, tens of MB, and measure page
+    // faults).
+    g.bench_function("engine_event_driven", |b| {
+        b.iter_custom(|iters| {
+            let mut timed = Duration::ZERO;
+            for _ in 0..iters {
+                for case in cases {
+                    let pb = HistoryPlayback::new(case.replay.history.clone());
+                    let start = now();
+                    let out = Scenario::new(Arc::clone(&case.env), pb, &case.replay_config)
+                        .unwrap()
+                        .run();
+                    timed += now() - start;
+                    drop(black_box(out));
+                }
+            }
+            timed
+        })
+    });
+
+    // What `resimulate` adds besides parsing: cloning each history into a playback (and
+    // dropping that playback at the end) ...
+    g.bench_function("clone_histories", |b| {
+        b.iter(|| {
+            for case in cases {
+                black_box(HistoryPlayback::new(
+                    black_box(&case.replay.history).clone(),
+                ));
+            }
+        })
+    });
+
+    // ... and dropping the outcome (its history) it returns; only the drop is timed.
+    g.bench_function("drop_outcomes", |b| {
+        b.iter_custom(|iters| {
+            let mut timed = Duration::ZERO;
+            for _ in 0..iters {
+                for case in cases {
+                    let out = black_box(case.outcome.clone());
+                    let start = now();
+                    drop(out);
+                    timed += now() - start;
+                }
+            }
+            timed
+        })
+    });
+
+    g.bench_function("parse_environments", |b| {
+        b.iter(|| {
+            for case in cases {
+                black_box(env_file::parse(black_box(&case.replay.environment)).unwrap());
+            }
+        })
+    });
+
+    g.bench_function("scenario_new", |b| {
+        b.iter(|| {
+            for case in cases {
+                let pb = HistoryPlayback::new(Vec::new());
+                black_box(Scenario::new(Arc::clone(&case.env), pb, &case.replay_config).unwrap());
+            }
+        })
+    });
+
+    // Timed like `engine_event_driven` (outcome dropped after the clock), with the policy
+    // built inside the clock.
+    g.bench_function("full_run_random", |b| {
+        b.iter_custom(|iters| {
+            let mut timed = Duration::ZERO;
+            for _ in 0..iters {
+                for case in cases {
+                    let start = now();
+                    let out =
+                        Scenario::new(Arc::clone(&case.env), random_policy(), &case.run_config)
                             .unwrap()
                             .run();
-                        timed += clock.elapsed();
-                        drop(black_box(out));
-                    }
+                    timed += now() - start;
+                    drop(black_box(out));
                 }
-                timed
-            })
-        });
+            }
+            timed
+        })
+    });
 
-        // What `resimulate` adds besides parsing: cloning each history into a playback (and
-        // dropping that playback at the end) ...
-        g.bench_function("clone_histories", |b| {
-            b.iter(|| {
-                for case in &cases {
-                    black_box(HistoryPlayback::new(
-                        black_box(&case.replay.history).clone(),
-                    ));
-                }
-            })
-        });
+    let few_cases = &cases[..few.scenarios];
+    g.throughput(Throughput::Elements(few.decisions));
+    g.bench_function(format!("resimulate_event_driven_{FEW}"), |b| {
+        b.iter(|| resimulate_all(few_cases, Stepping::EventDriven))
+    });
+    g.bench_function(format!("resimulate_every_step_{FEW}"), |b| {
+        b.iter(|| resimulate_all(few_cases, Stepping::EveryStep))
+    });
+    g.finish();
+}
 
-        // ... and dropping the outcome (its history) it returns; only the drop is timed.
-        g.bench_function("drop_outcomes", |b| {
-            b.iter_custom(|iters| {
-                let mut timed = Duration::ZERO;
-                for _ in 0..iters {
-                    for case in &cases {
-                        let out = black_box(case.outcome.clone());
-                        let clock = Instant::now();
-                        drop(out);
-                        timed += clock.elapsed();
-                    }
-                }
-                timed
-            })
-        });
+/// Wall-clock time since the first call, for `iter_custom` under `WallTime`.
+fn wall_now() -> Duration {
+    static EPOCH: OnceLock<Instant> = OnceLock::new();
+    EPOCH.get_or_init(Instant::now).elapsed()
+}
 
-        g.bench_function("parse_environments", |b| {
-            b.iter(|| {
-                for case in &cases {
-                    black_box(env_file::parse(black_box(&case.replay.environment)).unwrap());
-                }
-            })
-        });
-
-        g.bench_function("scenario_new", |b| {
-            b.iter(|| {
-                for case in &cases {
-                    let pb = HistoryPlayback::new(Vec::new());
-                    black_box(
-                        Scenario::new(Arc::clone(&case.env), pb, &case.replay_config).unwrap(),
-                    );
-                }
-            })
-        });
-
-        // Timed like `engine_event_driven` (outcome dropped after the clock), with the
-        // policy built inside the clock.
-        g.bench_function("full_run_random", |b| {
-            b.iter_custom(|iters| {
-                let mut timed = Duration::ZERO;
-                for _ in 0..iters {
-                    for case in &cases {
-                        let clock = Instant::now();
-                        let out =
-                            Scenario::new(Arc::clone(&case.env), random_policy(), &case.run_config)
-                                .unwrap()
-                                .run();
-                        timed += clock.elapsed();
-                        drop(black_box(out));
-                    }
-                }
-                timed
-            })
-        });
-
-        let few_cases = &cases[..few.scenarios];
-        g.throughput(Throughput::Elements(few.decisions));
-        g.bench_function(format!("resimulate_event_driven_{FEW}"), |b| {
-            b.iter(|| resimulate_all(few_cases, Stepping::EventDriven))
-        });
-        g.bench_function(format!("resimulate_every_step_{FEW}"), |b| {
-            b.iter(|| resimulate_all(few_cases, Stepping::EveryStep))
-        });
-        g.finish();
+/// CPU time of the calling thread: unlike wall time, it does not count the time other
+/// processes hold the core, so it stays meaningful on a loaded machine (caches and memory
+/// bandwidth are still shared). Falls back to wall time where unavailable.
+fn thread_cpu_now() -> Duration {
+    #[cfg(target_os = "linux")]
+    {
+        #[repr(C)]
+        struct Timespec {
+            tv_sec: i64,
+            tv_nsec: i64,
+        }
+        unsafe extern "C" {
+            fn clock_gettime(clock: i32, tp: *mut Timespec) -> i32;
+        }
+        const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
+        let mut ts = Timespec {
+            tv_sec: 0,
+            tv_nsec: 0,
+        };
+        // SAFETY: `ts` is a valid, writable timespec (64-bit Linux layout).
+        if unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) } == 0 {
+            return Duration::new(ts.tv_sec as u64, ts.tv_nsec as u32);
+        }
     }
-    c.final_summary();
-    print_derived(started, &all, &few);
+    wall_now()
+}
+
+/// Criterion measurement of [`thread_cpu_now`] (`OPRC_BENCH_CLOCK=cpu`).
+struct ThreadCpuTime;
+
+impl Measurement for ThreadCpuTime {
+    type Intermediate = Duration;
+    type Value = Duration;
+    fn start(&self) -> Duration {
+        thread_cpu_now()
+    }
+    fn end(&self, start: Duration) -> Duration {
+        thread_cpu_now() - start
+    }
+    fn add(&self, a: &Duration, b: &Duration) -> Duration {
+        *a + *b
+    }
+    fn zero(&self) -> Duration {
+        Duration::ZERO
+    }
+    fn to_f64(&self, value: &Duration) -> f64 {
+        value.as_nanos() as f64
+    }
+    fn formatter(&self) -> &dyn ValueFormatter {
+        static WALL: WallTime = WallTime;
+        WALL.formatter()
+    }
 }
 
 fn print_totals(what: &str, t: &Totals) {
@@ -362,9 +451,9 @@ fn criterion_dir() -> PathBuf {
 }
 
 /// Criterion's median estimate in ns for a benchmark measured by this run.
-fn median_ns(bench: &str, since: SystemTime) -> Option<f64> {
+fn median_ns(group: &str, bench: &str, since: SystemTime) -> Option<f64> {
     let path = criterion_dir()
-        .join(GROUP)
+        .join(group)
         .join(bench)
         .join("new/estimates.json");
     let modified = fs::metadata(&path).ok()?.modified().ok()?;
@@ -375,7 +464,7 @@ fn median_ns(bench: &str, since: SystemTime) -> Option<f64> {
     json["median"]["point_estimate"].as_f64()
 }
 
-fn print_derived(since: SystemTime, all: &Totals, few: &Totals) {
+fn print_derived(group: &str, since: SystemTime, all: &Totals, few: &Totals) {
     let few_ed = format!("resimulate_event_driven_{FEW}");
     let few_es = format!("resimulate_every_step_{FEW}");
     let rows: [(&str, &Totals); 9] = [
@@ -390,13 +479,13 @@ fn print_derived(since: SystemTime, all: &Totals, few: &Totals) {
         (&few_es, few),
     ];
     println!();
-    println!("engine bench: derived from criterion medians");
+    println!("engine bench: derived from criterion medians (group {group})");
     println!(
         "{:<28} {:>12} {:>14} {:>10} {:>14} {:>14}",
         "benchmark", "median ms", "µs/scenario", "ns/dec", "decisions/s", "steps/s"
     );
     for (bench, t) in rows {
-        let Some(ns) = median_ns(bench, since) else {
+        let Some(ns) = median_ns(group, bench, since) else {
             println!("{bench:<28} (not measured in this run)");
             continue;
         };
@@ -411,7 +500,10 @@ fn print_derived(since: SystemTime, all: &Totals, few: &Totals) {
             t.steps as f64 / s
         );
     }
-    if let (Some(ed), Some(es)) = (median_ns(&few_ed, since), median_ns(&few_es, since)) {
+    if let (Some(ed), Some(es)) = (
+        median_ns(group, &few_ed, since),
+        median_ns(group, &few_es, since),
+    ) {
         println!(
             "step-by-step / event-driven on the first {} maps: {:.1}×",
             few.scenarios,
@@ -419,8 +511,8 @@ fn print_derived(since: SystemTime, all: &Totals, few: &Totals) {
         );
     }
     if let (Some(full), Some(engine)) = (
-        median_ns("full_run_random", since),
-        median_ns("engine_event_driven", since),
+        median_ns(group, "full_run_random", since),
+        median_ns(group, "engine_event_driven", since),
     ) {
         println!(
             "policy share of full_run_random (full − engine): {:.1} ms ({:.0}%)",
