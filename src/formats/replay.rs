@@ -163,12 +163,21 @@ impl Replay {
 
     /// Reads replay JSON, refusing another format, a newer version and inconsistent fields.
     pub fn from_json(text: &str) -> Result<Replay, ReplayError> {
-        let value: Value =
-            serde_json::from_str(text).map_err(|e| ReplayError::Json(e.to_string()))?;
-        let Some(object) = value.as_object() else {
-            return Err(ReplayError::NotAReplay("the JSON is not an object".into()));
+        // First only the header, so that another format or a newer version is named as such
+        // rather than as whichever field it happens to lack.
+        #[derive(Deserialize)]
+        struct Header {
+            format: Option<Value>,
+            version: Option<Value>,
+        }
+        let header: Header = match serde_json::from_str(text) {
+            Ok(header) => header,
+            Err(e) if e.is_data() => {
+                return Err(ReplayError::NotAReplay("the JSON is not an object".into()));
+            }
+            Err(e) => return Err(ReplayError::Json(e.to_string())),
         };
-        match object.get("format") {
+        match header.format {
             Some(Value::String(f)) if f == FORMAT => {}
             Some(other) => {
                 return Err(ReplayError::NotAReplay(format!(
@@ -177,7 +186,7 @@ impl Replay {
             }
             None => return Err(ReplayError::NotAReplay("it has no \"format\" field".into())),
         }
-        match object.get("version").and_then(Value::as_u64) {
+        match header.version.as_ref().and_then(Value::as_u64) {
             Some(v) if v > VERSION => return Err(ReplayError::NewerVersion(v)),
             Some(v) if v >= 1 => {}
             Some(_) => {
@@ -195,8 +204,10 @@ impl Replay {
                 });
             }
         }
+        // Straight from the text: building a JSON tree first cost most of `verify`'s time.
+        let mut de = serde_json::Deserializer::from_str(text);
         let replay: Replay =
-            serde_path_to_error::deserialize(value).map_err(|e| ReplayError::Field {
+            serde_path_to_error::deserialize(&mut de).map_err(|e| ReplayError::Field {
                 path: e.path().to_string(),
                 message: e.inner().to_string(),
             })?;

@@ -80,6 +80,9 @@ impl FailurePlan {
         limit: Time,
         happened: &mut Vec<Failure>,
     ) -> bool {
+        if self.dropout.is_none() && self.next_scheduled == self.scheduled.len() {
+            return false; // nothing left that could fail
+        }
         let before = happened.len();
         while let Some(&f) = self.scheduled.get(self.next_scheduled) {
             if f.t > now {

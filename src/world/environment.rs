@@ -3,7 +3,6 @@
 
 use std::sync::Arc;
 
-use pathfinding::directed::bfs::bfs_reach;
 use thiserror::Error;
 
 /// A ground cell `(x, y)`: x grows East, y grows North.
@@ -127,10 +126,28 @@ impl Footprint {
     }
     /// Number of in-bounds cells that 8-neighbour moves cannot reach from `start`.
     pub fn unreachable_from(&self, start: Position) -> usize {
-        if !self.contains(start) {
+        let Some(first) = self.grid.index(start).filter(|&i| self.in_bounds[i]) else {
             return self.len();
+        };
+        // A flood fill over dense indices: this runs for every scenario, so no allocation
+        // per cell and no hashing.
+        let mut seen = vec![false; self.grid.len()];
+        let mut stack = vec![first];
+        seen[first] = true;
+        let mut reached = 0;
+        while let Some(i) = stack.pop() {
+            reached += 1;
+            let (x, y) = self.grid.position(i);
+            for (dx, dy) in NEIGHBOR_OFFSETS {
+                if let Some(j) = self.grid.index((x + dx, y + dy))
+                    && self.in_bounds[j]
+                    && !seen[j]
+                {
+                    seen[j] = true;
+                    stack.push(j);
+                }
+            }
         }
-        let reached = bfs_reach(start, |&p| self.neighbors(p).collect::<Vec<_>>()).count();
         self.len() - reached
     }
 }
