@@ -3,6 +3,7 @@
 //! Each policy is its own module behind the [`Policy`] trait; [`registry`] builds one from a
 //! name and parameters for every command.
 
+mod online;
 mod params;
 mod playback;
 mod random;
@@ -11,6 +12,7 @@ mod script;
 
 use crate::world::{NextActions, Time, WorldView};
 
+pub use online::{OnlineParams, OnlinePolicy};
 pub use params::{ParamDoc, PolicyParams, parse_param};
 pub use playback::HistoryPlayback;
 pub use random::RandomPolicy;

@@ -6,7 +6,9 @@ use thiserror::Error;
 use crate::world::rng::{Stream, seeded};
 
 use super::params::{ParamDoc, Params, PolicyParams};
-use super::{PersistentPolicy, RandomPolicy, ScriptError, ScriptPolicy};
+use super::{
+    OnlineParams, OnlinePolicy, PersistentPolicy, RandomPolicy, ScriptError, ScriptPolicy,
+};
 
 /// A policy named with its parameters, as recorded in a replay (`{"name": …, "params": {…}}`).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -92,6 +94,63 @@ const ENTRIES: &[PolicyEntry] = &[
                 seeded(seed, Stream::Policy),
                 hover,
             )))
+        },
+    },
+    PolicyEntry {
+        name: "online",
+        summary: "territories over 3-wide lanes, High scan or Low sweep per region from the Close density seen, short tours of Close cells, work taken over from failed and busy drones",
+        params: &[
+            ParamDoc {
+                name: "close_percent",
+                default: "50",
+                doc: "sweep Low where at least this percentage of the recently seen cells is Close, else scan High",
+            },
+            ParamDoc {
+                name: "window",
+                default: "8",
+                doc: "rows (of 3 cells) in each drone's density window",
+            },
+            ParamDoc {
+                name: "min_seen",
+                default: "6",
+                doc: "cells the window needs before it is trusted over the team's density",
+            },
+            ParamDoc {
+                name: "cell_cost",
+                default: "6",
+                doc: "estimated steps per cell when balancing territories against travel",
+            },
+            ParamDoc {
+                name: "steal_min",
+                default: "60",
+                doc: "estimated steps of work a busy drone must have left before an idle one takes half",
+            },
+        ],
+        build: |p, _ctx| {
+            let d = OnlineParams::default();
+            let small = |name: &str, v: Option<u64>, default: u64| -> Result<u64, PolicyError> {
+                match v {
+                    None => Ok(default),
+                    Some(v) if v <= u64::from(u32::MAX) => Ok(v),
+                    Some(v) => Err(PolicyError::BadParam {
+                        policy: "online".to_string(),
+                        param: name.to_string(),
+                        expected: "at most 4294967295".to_string(),
+                        got: v.to_string(),
+                    }),
+                }
+            };
+            let close_percent = small("close_percent", p.u64("close_percent")?, d.close_percent.into())?;
+            let window = small("window", p.u64("window")?, d.window as u64)?;
+            let min_seen = small("min_seen", p.u64("min_seen")?, d.min_seen.into())?;
+            let params = OnlineParams {
+                close_percent: close_percent as u32,
+                window: (window as usize).max(1),
+                min_seen: min_seen as u32,
+                cell_cost: p.u64("cell_cost")?.unwrap_or(d.cell_cost).max(1),
+                steal_min: p.u64("steal_min")?.unwrap_or(d.steal_min),
+            };
+            Ok(Box::new(OnlinePolicy::new(params)))
         },
     },
     PolicyEntry {

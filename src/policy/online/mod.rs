@@ -1,0 +1,342 @@
+//! The `online` policy: covers by territories and re-plans from what the drones learn.
+//!
+//! - The footprint is cut into 3-wide lanes walked boustrophedon-wise ([`territory`]); each
+//!   drone gets a contiguous piece of that walk, balanced by estimated work including the
+//!   travel from the shared start.
+//! - Row by row, a drone scans High or sweeps Low, from the Close density in its recent
+//!   window ([`strategy`]). Close cells it classifies from High join its own list, which it
+//!   covers at the end with a short tour ([`tour`]).
+//! - A drone that runs out of work takes half of the largest remaining piece; the work of a
+//!   drone that fails goes first ([`rebalance`]).
+//!
+//! All state is kept between calls and updated only for drones that wait, so a call costs
+//! little; nothing iterates a hash map and nothing is random.
+
+mod motion;
+mod rebalance;
+mod strategy;
+mod territory;
+mod tour;
+
+use std::collections::VecDeque;
+
+use crate::world::{
+    Action, Altitude, DetailReq, Drone, DronePosition, EnvironmentInfo, NextActions, PatchInfo,
+    Position, WorldView, find_drone,
+};
+
+use super::{PersistentPolicy, Policy};
+use motion::Motion;
+use strategy::{DensityWindow, Mode, Strategy};
+use territory::{Row, balanced_cuts, lane_rows};
+use tour::{octile, short_tour};
+
+/// The tunable parameters of [`OnlinePolicy`] (`--param` names in brackets).
+#[derive(Clone, Copy, Debug)]
+pub struct OnlineParams {
+    /// Sweep Low where at least this percentage of the cells seen is Close (`close_percent`).
+    pub close_percent: u32,
+    /// Rows in a drone's density window (`window`).
+    pub window: usize,
+    /// Cells the window needs before it is trusted over the team's density (`min_seen`).
+    pub min_seen: u32,
+    /// Estimated steps per cell when balancing territories (`cell_cost`).
+    pub cell_cost: u64,
+    /// Estimated work (steps) a drone's remaining piece needs before another takes half
+    /// (`steal_min`).
+    pub steal_min: u64,
+}
+
+impl Default for OnlineParams {
+    fn default() -> OnlineParams {
+        OnlineParams {
+            close_percent: 50,
+            window: 8,
+            min_seen: 6,
+            cell_cost: 6,
+            steal_min: 60,
+        }
+    }
+}
+
+/// Estimated steps to cover a Close cell of a tour, travel included.
+const CLOSE_COST: u64 = 15;
+
+/// One drone's share of the work, and what it learned. Kept after the drone fails, so its
+/// unfinished work can be taken over.
+#[derive(Clone, Debug)]
+struct Agent {
+    alive: bool,
+    /// Rows still to cover, in walking order.
+    rows: VecDeque<usize>,
+    /// The row being covered and how.
+    current: Option<(usize, Mode)>,
+    /// Classified Close cells this drone must still visit.
+    close: VecDeque<Position>,
+    /// Whether `close` is in tour order from where the tour began.
+    toured: bool,
+    window: DensityWindow,
+    motion: Motion,
+}
+
+/// Everything planned for one scenario.
+#[derive(Clone, Debug)]
+struct Plan {
+    rows: Vec<Row>,
+    agents: Vec<Agent>,
+    /// Close and seen cells of every finished row, for windows that have too little.
+    team: (u64, u64),
+}
+
+/// The `online` policy (see the module documentation).
+#[derive(Clone, Debug)]
+pub struct OnlinePolicy {
+    params: OnlineParams,
+    plan: Option<Plan>,
+}
+
+impl OnlinePolicy {
+    pub fn new(params: OnlineParams) -> OnlinePolicy {
+        OnlinePolicy { params, plan: None }
+    }
+
+    fn strategy(&self) -> Strategy {
+        Strategy {
+            close_density: f64::from(self.params.close_percent) / 100.0,
+            min_seen: self.params.min_seen,
+        }
+    }
+}
+
+impl Plan {
+    fn new(view: &WorldView<'_>, params: &OnlineParams) -> Plan {
+        let footprint = view.info.footprint();
+        let rows = lane_rows(footprint);
+        let drones = view.ensemble.iter().map(|&(d, _)| d.0).max().unwrap_or(1) as usize;
+        let start = view
+            .ensemble
+            .first()
+            .map(|(_, s)| s.position().ground)
+            .unwrap_or_else(|| footprint.default_start());
+        let ends = balanced_cuts(&rows, start, drones, params.cell_cost);
+        let mut begin = 0;
+        let agents = ends
+            .iter()
+            .map(|&end| {
+                let agent = Agent {
+                    alive: true,
+                    rows: (begin..end).collect(),
+                    current: None,
+                    close: VecDeque::new(),
+                    toured: false,
+                    window: DensityWindow::new(params.window),
+                    motion: Motion::default(),
+                };
+                begin = end;
+                agent
+            })
+            .collect();
+        let mut plan = Plan {
+            rows,
+            agents,
+            team: (0, 0),
+        };
+        // Drones absent from the first view (a persistent run's earlier failures) leave
+        // their pieces to the others.
+        for (k, agent) in plan.agents.iter_mut().enumerate() {
+            agent.alive = find_drone(view.ensemble, Drone(k as u32 + 1)).is_some();
+        }
+        plan
+    }
+
+    /// Marks drones that left the ensemble as failed; their current row goes back to the
+    /// front of their remaining work, which others will take over.
+    fn notice_failures(&mut self, view: &WorldView<'_>) {
+        for (k, agent) in self.agents.iter_mut().enumerate() {
+            if agent.alive && find_drone(view.ensemble, Drone(k as u32 + 1)).is_none() {
+                agent.alive = false;
+                if let Some((row, _)) = agent.current.take() {
+                    agent.rows.push_front(row);
+                }
+            }
+        }
+    }
+
+    /// Where drone `k` must go next for its own work, or `None` when it has none left.
+    fn goal(
+        &mut self,
+        k: usize,
+        at: DronePosition,
+        info: &EnvironmentInfo,
+        strategy: &Strategy,
+    ) -> Option<DronePosition> {
+        let team = self.team;
+        let agent = &mut self.agents[k];
+        loop {
+            if let Some((r, mode)) = agent.current {
+                let row = &self.rows[r];
+                let goal = match mode {
+                    Mode::High => high_goal(row, at, info),
+                    Mode::Low => low_goal(row, at, info),
+                };
+                if goal.is_some() {
+                    return goal;
+                }
+                // The row is done: learn its density, keep its Close cells for the tour.
+                let (mut close, mut seen) = (0, 0);
+                for &c in &row.cells {
+                    match info.get(c) {
+                        Some(PatchInfo::Classified(_)) => {
+                            close += 1;
+                            seen += 1;
+                            agent.close.push_back(c);
+                            agent.toured = false;
+                        }
+                        Some(PatchInfo::FullyObserved(p)) => {
+                            close += u32::from(p.detail() == DetailReq::Close);
+                            seen += 1;
+                        }
+                        _ => {}
+                    }
+                }
+                agent.window.record(close, seen);
+                self.team.0 += u64::from(close);
+                self.team.1 += u64::from(seen);
+                agent.current = None;
+                continue;
+            }
+            if let Some(r) = agent.rows.pop_front() {
+                let mode = strategy.choose(&agent.window, team);
+                agent.current = Some((r, mode));
+                continue;
+            }
+            while let Some(&c) = agent.close.front() {
+                if info.get(c).is_some_and(PatchInfo::is_fully_observed) {
+                    agent.close.pop_front();
+                    continue;
+                }
+                if !agent.toured {
+                    let cells: Vec<Position> = agent.close.drain(..).collect();
+                    agent.close = short_tour(at.ground, cells).into();
+                    agent.toured = true;
+                    continue;
+                }
+                return Some(low(c));
+            }
+            return None;
+        }
+    }
+
+    /// The next action of waiting drone `k` at `at`.
+    fn decide(
+        &mut self,
+        k: usize,
+        at: DronePosition,
+        info: &EnvironmentInfo,
+        params: &OnlineParams,
+        strategy: &Strategy,
+    ) -> Option<Action> {
+        let footprint = info.footprint();
+        // Each round either finds a goal or takes work from another drone; work only moves
+        // towards idle drones, so this ends.
+        for _ in 0..=self.agents.len() {
+            let goal = self.goal(k, at, info, strategy);
+            let goal = match goal {
+                Some(goal) => goal,
+                None => {
+                    if rebalance::take_over(self, k, at.ground, params) {
+                        continue;
+                    }
+                    // Safety net: nothing planned is left but the map is not covered.
+                    low(nearest_uncovered(info, at.ground)?)
+                }
+            };
+            return match self.agents[k].motion.step(footprint, at, goal) {
+                Some(action) => Some(action),
+                // At the goal without covering it cannot happen; hover rather than loop.
+                None => Some(Action::Hover),
+            };
+        }
+        None
+    }
+}
+
+fn low(ground: Position) -> DronePosition {
+    DronePosition {
+        ground,
+        altitude: Altitude::Low,
+    }
+}
+
+fn high(ground: Position) -> DronePosition {
+    DronePosition {
+        ground,
+        altitude: Altitude::High,
+    }
+}
+
+/// A High position that sees every Unseen cell of `row`, nearest to `at`: the lane's centre
+/// in the row or a row beside it; a cell of its own when the centre is out of bounds.
+fn high_goal(row: &Row, at: DronePosition, info: &EnvironmentInfo) -> Option<DronePosition> {
+    let unseen = |c: &&Position| info.get(**c) == Some(PatchInfo::Unseen);
+    let first = *row.cells.iter().find(unseen)?;
+    let footprint = info.footprint();
+    let centre = [row.y, row.y - 1, row.y + 1]
+        .into_iter()
+        .map(|y| (row.centre_x, y))
+        .filter(|&p| footprint.contains(p))
+        .min_by_key(|&p| octile(at.ground, p));
+    let sees_all = row
+        .cells
+        .iter()
+        .filter(unseen)
+        .all(|c| (c.0 - row.centre_x).abs() <= 1);
+    Some(high(match centre {
+        Some(p) if sees_all => p,
+        _ => first,
+    }))
+}
+
+/// The nearest cell of `row` not yet covered, to be visited at Low.
+fn low_goal(row: &Row, at: DronePosition, info: &EnvironmentInfo) -> Option<DronePosition> {
+    row.cells
+        .iter()
+        .filter(|&&c| !info.get(c).is_some_and(PatchInfo::is_fully_observed))
+        .min_by_key(|&&c| octile(at.ground, c))
+        .map(|&c| low(c))
+}
+
+/// The nearest cell anywhere that is not covered yet.
+fn nearest_uncovered(info: &EnvironmentInfo, from: Position) -> Option<Position> {
+    info.cells()
+        .filter(|(_, i)| !i.is_fully_observed())
+        .map(|(p, _)| p)
+        .min_by_key(|&p| octile(from, p))
+}
+
+impl Policy for OnlinePolicy {
+    fn next_move(&mut self, view: &WorldView<'_>) -> NextActions {
+        let strategy = self.strategy();
+        let params = self.params;
+        let plan = self.plan.get_or_insert_with(|| Plan::new(view, &params));
+        plan.notice_failures(view);
+        let mut actions = NextActions::new();
+        for (drone, at) in view.waiting_drones() {
+            let k = drone.0 as usize - 1;
+            if k >= plan.agents.len() {
+                continue;
+            }
+            if let Some(action) = plan.decide(k, at, view.info, &params, &strategy) {
+                actions.push((drone, action));
+            }
+        }
+        actions
+    }
+}
+
+impl PersistentPolicy for OnlinePolicy {
+    /// The next scenario is a new map: plan it afresh from its first view.
+    fn cleanup(&mut self, _next: &WorldView<'_>) {
+        self.plan = None;
+    }
+}

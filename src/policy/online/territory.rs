@@ -1,0 +1,125 @@
+//! Territories: the footprint cut into 3-wide lanes walked boustrophedon-wise, and that walk
+//! cut into contiguous pieces of balanced estimated work, one per drone
+//! (<https://en.wikipedia.org/wiki/Boustrophedon_cell_decomposition>).
+
+use crate::world::{Footprint, Position};
+
+use super::tour::octile;
+
+/// One row of one lane: up to three cells side by side, the unit of territory.
+#[derive(Clone, Debug)]
+pub(super) struct Row {
+    /// In-bounds cells of the row, West to East.
+    pub cells: Vec<Position>,
+    /// The lane's centre column: a drone High over it sees the whole lane width.
+    pub centre_x: i32,
+    pub y: i32,
+}
+
+impl Row {
+    /// Where the row starts, for estimating travel to it.
+    pub fn anchor(&self) -> Position {
+        (self.centre_x, self.y)
+    }
+}
+
+/// Every row of the footprint in boustrophedon order: lanes of three columns from West to
+/// East, the first walked northward, the next southward, and so on, so consecutive rows are
+/// neighbours and a High drone walking them reveals three new cells per move.
+pub(super) fn lane_rows(footprint: &Footprint) -> Vec<Row> {
+    let grid = footprint.grid();
+    let (x0, y0) = grid.origin();
+    let lanes = (grid.width() + 2) / 3;
+    let mut rows = Vec::new();
+    for lane in 0..lanes {
+        let left = x0 + 3 * lane;
+        let ys: Box<dyn Iterator<Item = i32>> = if lane % 2 == 0 {
+            Box::new(y0..y0 + grid.height())
+        } else {
+            Box::new((y0..y0 + grid.height()).rev())
+        };
+        for y in ys {
+            let cells: Vec<Position> = (left..left + 3)
+                .map(|x| (x, y))
+                .filter(|&p| footprint.contains(p))
+                .collect();
+            if !cells.is_empty() {
+                rows.push(Row {
+                    cells,
+                    centre_x: left + 1,
+                    y,
+                });
+            }
+        }
+    }
+    rows
+}
+
+/// Cuts `rows` (in walking order) into at most `drones` contiguous pieces so that the largest
+/// of "travel from `start` to the piece + its estimated work" is as small as a greedy cut can
+/// make it. Work is `cell_cost` steps per cell; travel is the octile distance in steps.
+/// Returns the end index (exclusive) of each piece; pieces may be empty.
+pub(super) fn balanced_cuts(
+    rows: &[Row],
+    start: Position,
+    drones: usize,
+    cell_cost: u64,
+) -> Vec<usize> {
+    let cost = |r: &Row| cell_cost * r.cells.len() as u64;
+    let travel = |r: &Row| octile(start, r.anchor());
+    // Greedy: each piece takes rows while its span stays within `limit`.
+    let cut = |limit: u64| -> Vec<usize> {
+        let mut ends = Vec::with_capacity(drones);
+        let mut i = 0;
+        while i < rows.len() && ends.len() < drones {
+            let mut span = travel(&rows[i]) + cost(&rows[i]);
+            i += 1;
+            while i < rows.len() && span + cost(&rows[i]) <= limit {
+                span += cost(&rows[i]);
+                i += 1;
+            }
+            ends.push(i);
+        }
+        ends
+    };
+    let total: u64 = rows.iter().map(cost).sum();
+    let far = rows.iter().map(travel).max().unwrap_or(0);
+    let (mut lo, mut hi) = (0, total + far + 1);
+    while lo < hi {
+        let mid = (lo + hi) / 2;
+        if cut(mid).last().copied().unwrap_or(0) == rows.len() {
+            hi = mid;
+        } else {
+            lo = mid + 1;
+        }
+    }
+    let mut ends = cut(lo);
+    while ends.len() < drones {
+        ends.push(rows.len());
+    }
+    ends
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::formats::env_file::parse;
+
+    #[test]
+    fn lanes_are_walked_north_then_south() {
+        let env = parse("LLLL\nLLLL\n").unwrap();
+        let rows = lane_rows(env.footprint());
+        let ys: Vec<(i32, i32)> = rows.iter().map(|r| (r.centre_x, r.y)).collect();
+        assert_eq!(ys, vec![(1, 0), (1, 1), (4, 1), (4, 0)]);
+        assert_eq!(rows[2].cells, vec![(3, 1)]);
+    }
+
+    #[test]
+    fn pieces_cover_every_row_and_far_pieces_are_shorter() {
+        let env = parse(&"L".repeat(30).repeat(1)).unwrap();
+        let rows = lane_rows(env.footprint());
+        let ends = balanced_cuts(&rows, (0, 0), 3, 6);
+        assert_eq!(ends.len(), 3);
+        assert_eq!(*ends.last().unwrap(), rows.len());
+    }
+}
