@@ -275,26 +275,19 @@ fn high(ground: Position) -> DronePosition {
     }
 }
 
-/// A High position that sees every Unseen cell of `row`, nearest to `at`: the lane's centre
-/// in the row or a row beside it; a cell of its own when the centre is out of bounds.
+/// A High position that sees every Unseen cell of `row`, nearest to `at`: the row's middle
+/// or the middle of a row beside it; a cell of its own when no middle is in bounds.
 fn high_goal(row: &Row, at: DronePosition, info: &EnvironmentInfo) -> Option<DronePosition> {
     let unseen = |c: &&Position| info.get(**c) == Some(PatchInfo::Unseen);
     let first = *row.cells.iter().find(unseen)?;
     let footprint = info.footprint();
-    let centre = [row.y, row.y - 1, row.y + 1]
+    let (c, s) = (row.centre, row.along);
+    let sees = |p: Position, q: &Position| (p.0 - q.0).abs() <= 1 && (p.1 - q.1).abs() <= 1;
+    let sight = [c, (c.0 - s.0, c.1 - s.1), (c.0 + s.0, c.1 + s.1)]
         .into_iter()
-        .map(|y| (row.centre_x, y))
-        .filter(|&p| footprint.contains(p))
+        .filter(|&p| footprint.contains(p) && row.cells.iter().filter(unseen).all(|q| sees(p, q)))
         .min_by_key(|&p| octile(at.ground, p));
-    let sees_all = row
-        .cells
-        .iter()
-        .filter(unseen)
-        .all(|c| (c.0 - row.centre_x).abs() <= 1);
-    Some(high(match centre {
-        Some(p) if sees_all => p,
-        _ => first,
-    }))
+    Some(high(sight.unwrap_or(first)))
 }
 
 /// The nearest cell of `row` not yet covered, to be visited at Low.

@@ -9,45 +9,66 @@ use super::tour::octile;
 /// One row of one lane: up to three cells side by side, the unit of territory.
 #[derive(Clone, Debug)]
 pub(super) struct Row {
-    /// In-bounds cells of the row, West to East.
+    /// In-bounds cells of the row.
     pub cells: Vec<Position>,
-    /// The lane's centre column: a drone High over it sees the whole lane width.
-    pub centre_x: i32,
-    pub y: i32,
+    /// The middle of the row (in bounds or not): a drone High over it sees the whole row.
+    pub centre: Position,
+    /// One step along the lane: `(0, 1)` for lanes running North–South, `(1, 0)` for East–West.
+    pub along: (i32, i32),
 }
 
 impl Row {
-    /// Where the row starts, for estimating travel to it.
+    /// Where the row is, for estimating travel to it.
     pub fn anchor(&self) -> Position {
-        (self.centre_x, self.y)
+        self.centre
     }
 }
 
-/// Every row of the footprint in boustrophedon order: lanes of three columns from West to
-/// East, the first walked northward, the next southward, and so on, so consecutive rows are
-/// neighbours and a High drone walking them reveals three new cells per move.
+/// Every row of the footprint in boustrophedon order: lanes three cells wide, the first
+/// walked one way, the next back, and so on, so consecutive rows are neighbours and a High
+/// drone walking them reveals three new cells per move. Lanes run North–South or East–West,
+/// whichever cuts the footprint into fewer rows (ragged borders make short rows, which cost
+/// a move for fewer cells).
 pub(super) fn lane_rows(footprint: &Footprint) -> Vec<Row> {
+    let north_south = lanes(footprint, false);
+    let east_west = lanes(footprint, true);
+    if east_west.len() < north_south.len() {
+        east_west
+    } else {
+        north_south
+    }
+}
+
+/// The rows of lanes along y (`transposed = false`: lanes are columns x..x+2) or along x.
+fn lanes(footprint: &Footprint, transposed: bool) -> Vec<Row> {
     let grid = footprint.grid();
     let (x0, y0) = grid.origin();
-    let lanes = (grid.width() + 2) / 3;
+    // Work in (across, along) coordinates and map back.
+    let (a0, l0, across, along_len) = if transposed {
+        (y0, x0, grid.height(), grid.width())
+    } else {
+        (x0, y0, grid.width(), grid.height())
+    };
+    let at = |a: i32, l: i32| if transposed { (l, a) } else { (a, l) };
+    let lanes = (across + 2) / 3;
     let mut rows = Vec::new();
     for lane in 0..lanes {
-        let left = x0 + 3 * lane;
-        let ys: Box<dyn Iterator<Item = i32>> = if lane % 2 == 0 {
-            Box::new(y0..y0 + grid.height())
+        let left = a0 + 3 * lane;
+        let ls: Box<dyn Iterator<Item = i32>> = if lane % 2 == 0 {
+            Box::new(l0..l0 + along_len)
         } else {
-            Box::new((y0..y0 + grid.height()).rev())
+            Box::new((l0..l0 + along_len).rev())
         };
-        for y in ys {
+        for l in ls {
             let cells: Vec<Position> = (left..left + 3)
-                .map(|x| (x, y))
+                .map(|a| at(a, l))
                 .filter(|&p| footprint.contains(p))
                 .collect();
             if !cells.is_empty() {
                 rows.push(Row {
                     cells,
-                    centre_x: left + 1,
-                    y,
+                    centre: at(left + 1, l),
+                    along: if transposed { (1, 0) } else { (0, 1) },
                 });
             }
         }
@@ -109,9 +130,12 @@ mod tests {
     fn lanes_are_walked_north_then_south() {
         let env = parse("LLLL\nLLLL\n").unwrap();
         let rows = lane_rows(env.footprint());
-        let ys: Vec<(i32, i32)> = rows.iter().map(|r| (r.centre_x, r.y)).collect();
-        assert_eq!(ys, vec![(1, 0), (1, 1), (4, 1), (4, 0)]);
+        let centres: Vec<(i32, i32)> = rows.iter().map(|r| r.centre).collect();
+        assert_eq!(centres, vec![(1, 0), (1, 1), (4, 1), (4, 0)]);
         assert_eq!(rows[2].cells, vec![(3, 1)]);
+        let tall = parse("LL\nLL\nLL\nLL\n").unwrap();
+        let rows = lane_rows(tall.footprint());
+        assert_eq!(rows.len(), 4, "East–West lanes would make 2 lanes of 2 rows… and 2 + 2 < 4");
     }
 
     #[test]

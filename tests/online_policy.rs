@@ -1,0 +1,168 @@
+//! The `online` policy: it completes the thesis maps and the oprc_env nominal maps with 1, 3
+//! and 8 drones, with failures and dropout, deterministically, without rejected commands, and
+//! with the same results whether the engine skips quiet steps or not.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use oprc::bound::lower_bound;
+use oprc::formats::env_file::parse;
+use oprc::policy::{PolicyContext, PolicySpec, build};
+use oprc::world::{Drone, Environment, Failure, Outcome, Scenario, ScenarioConfig, Stepping};
+
+fn load(path: &Path) -> Arc<Environment> {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    Arc::new(parse(&text).unwrap())
+}
+
+fn nominal(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/datasets/oprc_env/nominal")
+        .join(name)
+}
+
+fn thesis_maps() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("environments");
+    let mut maps: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "env"))
+        .collect();
+    maps.sort();
+    assert!(maps.len() >= 6);
+    maps
+}
+
+/// A fixed sample of nominal maps: dense, sparse and clustered ones.
+const SAMPLE: [&str; 10] = [
+    "testMixed1.env",
+    "testMixed2.env",
+    "testMixed7.env",
+    "testMixed15.env",
+    "testMixed23.env",
+    "testMixed38.env",
+    "testMixed44.env",
+    "testMixed59.env",
+    "testMixed71.env",
+    "testMixed90.env",
+];
+
+fn run(env: &Arc<Environment>, config: &ScenarioConfig) -> Outcome {
+    let ctx = PolicyContext {
+        drones: config.drones,
+        seed: config.seed,
+    };
+    let policy = build(&PolicySpec::named("online"), &ctx).unwrap();
+    Scenario::new(env.clone(), policy, config).unwrap().run().0
+}
+
+fn config(drones: u32) -> ScenarioConfig {
+    ScenarioConfig {
+        drones,
+        ..ScenarioConfig::default()
+    }
+}
+
+fn fail(drone: u32, t: u64) -> Failure {
+    Failure {
+        t,
+        drone: Drone(drone),
+    }
+}
+
+fn assert_covers(name: &str, env: &Arc<Environment>, config: &ScenarioConfig) -> Outcome {
+    let outcome = run(env, config);
+    assert!(outcome.completed, "{name} with {config:?}");
+    assert_eq!(outcome.rejected, 0, "{name} with {config:?}");
+    let start = env.footprint().default_start();
+    let bound = lower_bound(env, start, config.drones).value();
+    assert!(outcome.time >= bound, "{name}: {} < bound {bound}", outcome.time);
+    outcome
+}
+
+#[test]
+fn online_covers_every_thesis_map_with_one_three_and_eight_drones() {
+    for path in thesis_maps() {
+        let env = load(&path);
+        let name = path.display().to_string();
+        for drones in [1, 3, 8] {
+            assert_covers(&name, &env, &config(drones));
+            let dropout = ScenarioConfig {
+                dropout: 0.05,
+                ..config(drones)
+            };
+            assert_covers(&name, &env, &dropout);
+        }
+    }
+}
+
+#[test]
+fn online_covers_nominal_maps_with_failures_and_dropout() {
+    for name in SAMPLE {
+        let env = load(&nominal(name));
+        for drones in [1, 3, 8] {
+            assert_covers(name, &env, &config(drones));
+            for seed in [0, 1] {
+                let dropout = ScenarioConfig {
+                    dropout: 0.0005,
+                    seed,
+                    ..config(drones)
+                };
+                assert_covers(name, &env, &dropout);
+            }
+        }
+        let scheduled = ScenarioConfig {
+            scheduled_failures: vec![fail(2, 100), fail(3, 500)],
+            ..config(3)
+        };
+        let failed = assert_covers(name, &env, &scheduled);
+        assert_eq!(failed.failures.len(), 2);
+        let eight = ScenarioConfig {
+            scheduled_failures: (2..=8).map(|d| fail(d, 50 * u64::from(d))).collect(),
+            ..config(8)
+        };
+        assert_eq!(assert_covers(name, &env, &eight).failures.len(), 7);
+    }
+}
+
+#[test]
+fn online_gives_the_same_outcome_stepping_every_step() {
+    for name in ["testMixed2.env", "testMixed15.env", "testMixed44.env"] {
+        let env = load(&nominal(name));
+        for seed in [0, 3] {
+            let event = ScenarioConfig {
+                dropout: 0.0005,
+                seed,
+                scheduled_failures: vec![fail(1, 300)],
+                ..config(3)
+            };
+            let every = ScenarioConfig {
+                stepping: Stepping::EveryStep,
+                ..event.clone()
+            };
+            assert_eq!(run(&env, &event), run(&env, &every), "{name} seed {seed}");
+        }
+    }
+}
+
+#[test]
+fn online_is_deterministic() {
+    let env = load(&nominal("testMixed7.env"));
+    let config = ScenarioConfig {
+        dropout: 0.001,
+        seed: 9,
+        ..config(3)
+    };
+    assert_eq!(run(&env, &config), run(&env, &config));
+}
+
+/// The total coverage time of the sample with three drones, as measured when this test was
+/// written: any change of behaviour shows here (update it deliberately, with the new figures).
+#[test]
+fn online_three_drone_coverage_time_on_the_sample_is_unchanged() {
+    let total: u64 = SAMPLE
+        .iter()
+        .map(|name| run(&load(&nominal(name)), &config(3)).time)
+        .sum();
+    assert_eq!(total, 43092);
+}
