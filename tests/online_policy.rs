@@ -76,7 +76,11 @@ fn assert_covers(name: &str, env: &Arc<Environment>, config: &ScenarioConfig) ->
     assert_eq!(outcome.rejected, 0, "{name} with {config:?}");
     let start = env.footprint().default_start();
     let bound = lower_bound(env, start, config.drones).value();
-    assert!(outcome.time >= bound, "{name}: {} < bound {bound}", outcome.time);
+    assert!(
+        outcome.time >= bound,
+        "{name}: {} < bound {bound}",
+        outcome.time
+    );
     outcome
 }
 
@@ -164,5 +168,5 @@ fn online_three_drone_coverage_time_on_the_sample_is_unchanged() {
         .iter()
         .map(|name| run(&load(&nominal(name)), &config(3)).time)
         .sum();
-    assert_eq!(total, 43092);
+    assert_eq!(total, 42810);
 }

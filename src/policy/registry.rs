@@ -140,7 +140,11 @@ const ENTRIES: &[PolicyEntry] = &[
                     }),
                 }
             };
-            let close_percent = small("close_percent", p.u64("close_percent")?, d.close_percent.into())?;
+            let close_percent = small(
+                "close_percent",
+                p.u64("close_percent")?,
+                d.close_percent.into(),
+            )?;
             let window = small("window", p.u64("window")?, d.window as u64)?;
             let min_seen = small("min_seen", p.u64("min_seen")?, d.min_seen.into())?;
             let params = OnlineParams {

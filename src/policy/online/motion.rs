@@ -45,9 +45,7 @@ impl Motion {
         if at.ground == goal.ground {
             return match (at.altitude, goal.altitude) {
                 (Altitude::Low, Altitude::High) => Some(Action::MoveVertical(VerticalDir::Ascend)),
-                (Altitude::High, Altitude::Low) => {
-                    Some(Action::MoveVertical(VerticalDir::Descend))
-                }
+                (Altitude::High, Altitude::Low) => Some(Action::MoveVertical(VerticalDir::Descend)),
                 _ => None,
             };
         }

@@ -15,7 +15,12 @@ fn remaining(plan: &Plan, agent: &Agent, params: &OnlineParams) -> u64 {
 
 /// Gives idle agent `thief` (at `at`) work from another agent; false when no piece is worth
 /// splitting. A failed drone's work is taken before a live drone's: nobody else will do it.
-pub(super) fn take_over(plan: &mut Plan, thief: usize, at: Position, params: &OnlineParams) -> bool {
+pub(super) fn take_over(
+    plan: &mut Plan,
+    thief: usize,
+    at: Position,
+    params: &OnlineParams,
+) -> bool {
     let victim = (0..plan.agents.len())
         .filter(|&v| v != thief)
         .map(|v| {

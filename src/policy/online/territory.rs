@@ -30,17 +30,33 @@ impl Row {
 /// whichever cuts the footprint into fewer rows (ragged borders make short rows, which cost
 /// a move for fewer cells).
 pub(super) fn lane_rows(footprint: &Footprint) -> Vec<Row> {
-    let north_south = lanes(footprint, false);
-    let east_west = lanes(footprint, true);
-    if east_west.len() < north_south.len() {
-        east_west
-    } else {
-        north_south
+    // Lanes aligned with a straight border waste no moves on half-empty rows along it, so
+    // every orientation and every offset of the lanes is tried.
+    // A row whose middle is out of bounds is seen from one of its own cells, which also
+    // looks into the next lane: it costs about a move more than its share.
+    let cost = |rows: &[Row]| {
+        let off_centre = rows
+            .iter()
+            .filter(|r| !footprint.contains(r.centre))
+            .count();
+        rows.len() + 2 * off_centre
+    };
+    let mut best: Option<(usize, Vec<Row>)> = None;
+    for transposed in [false, true] {
+        for phase in 0..3 {
+            let rows = lanes(footprint, transposed, phase);
+            let c = cost(&rows);
+            if best.as_ref().is_none_or(|(b, _)| c < *b) {
+                best = Some((c, rows));
+            }
+        }
     }
+    best.map(|(_, rows)| rows).unwrap_or_default()
 }
 
-/// The rows of lanes along y (`transposed = false`: lanes are columns x..x+2) or along x.
-fn lanes(footprint: &Footprint, transposed: bool) -> Vec<Row> {
+/// The rows of lanes along y (`transposed = false`: lanes are columns x..x+2) or along x,
+/// the first lane starting `phase` cells before the footprint's edge.
+fn lanes(footprint: &Footprint, transposed: bool, phase: i32) -> Vec<Row> {
     let grid = footprint.grid();
     let (x0, y0) = grid.origin();
     // Work in (across, along) coordinates and map back.
@@ -50,10 +66,10 @@ fn lanes(footprint: &Footprint, transposed: bool) -> Vec<Row> {
         (x0, y0, grid.width(), grid.height())
     };
     let at = |a: i32, l: i32| if transposed { (l, a) } else { (a, l) };
-    let lanes = (across + 2) / 3;
+    let lanes = (across + phase + 2) / 3;
     let mut rows = Vec::new();
     for lane in 0..lanes {
-        let left = a0 + 3 * lane;
+        let left = a0 - phase + 3 * lane;
         let ls: Box<dyn Iterator<Item = i32>> = if lane % 2 == 0 {
             Box::new(l0..l0 + along_len)
         } else {
@@ -129,21 +145,32 @@ mod tests {
     #[test]
     fn lanes_are_walked_north_then_south() {
         let env = parse("LLLL\nLLLL\n").unwrap();
-        let rows = lane_rows(env.footprint());
+        let rows = lanes(env.footprint(), false, 0);
         let centres: Vec<(i32, i32)> = rows.iter().map(|r| r.centre).collect();
         assert_eq!(centres, vec![(1, 0), (1, 1), (4, 1), (4, 0)]);
         assert_eq!(rows[2].cells, vec![(3, 1)]);
+        // Starting two cells West of the map, the lanes are x = -2..0 and 1..3.
+        assert_eq!(
+            lanes(env.footprint(), false, 2).len(),
+            4,
+            "lanes x = -2..0 and 1..3"
+        );
         let tall = parse("LL\nLL\nLL\nLL\n").unwrap();
-        let rows = lane_rows(tall.footprint());
-        assert_eq!(rows.len(), 4, "East–West lanes would make 2 lanes of 2 rows… and 2 + 2 < 4");
+        let best = lane_rows(tall.footprint());
+        assert_eq!(best.len(), 4);
+        assert!(best.iter().all(|r| r.cells.len() == 2));
     }
 
     #[test]
     fn pieces_cover_every_row_and_far_pieces_are_shorter() {
-        let env = parse(&"L".repeat(30).repeat(1)).unwrap();
+        // A 30 × 3 strip: one East–West lane of 30 rows of 3 cells.
+        let env = parse(&format!("{0}\n{0}\n{0}\n", "L".repeat(30))).unwrap();
         let rows = lane_rows(env.footprint());
+        assert_eq!(rows.len(), 30);
         let ends = balanced_cuts(&rows, (0, 0), 3, 6);
         assert_eq!(ends.len(), 3);
-        assert_eq!(*ends.last().unwrap(), rows.len());
+        assert_eq!(ends[2], 30);
+        let sizes = [ends[0], ends[1] - ends[0], ends[2] - ends[1]];
+        assert!(sizes[0] > sizes[1] && sizes[1] > sizes[2], "{sizes:?}");
     }
 }
