@@ -149,17 +149,61 @@ impl Plan {
         plan
     }
 
-    /// Marks drones that left the ensemble as failed; their current row goes back to the
-    /// front of their remaining work, which others will take over.
+    /// Marks drones that left the ensemble as failed and hands each one's unfinished work
+    /// (its current row first) to the live drone whose own work ends nearest to it, which
+    /// carries on in walking order; work stealing spreads it further from there.
     fn notice_failures(&mut self, view: &WorldView<'_>) {
-        for (k, agent) in self.agents.iter_mut().enumerate() {
-            if agent.alive && find_drone(view.ensemble, Drone(k as u32 + 1)).is_none() {
-                agent.alive = false;
-                if let Some((row, _)) = agent.current.take() {
-                    agent.rows.push_front(row);
+        for f in 0..self.agents.len() {
+            let agent = &mut self.agents[f];
+            if !agent.alive || find_drone(view.ensemble, Drone(f as u32 + 1)).is_some() {
+                continue;
+            }
+            agent.alive = false;
+            if let Some((row, _)) = agent.current.take() {
+                agent.rows.push_front(row);
+            }
+            let mut rows: Vec<usize> = agent.rows.drain(..).collect();
+            let close: Vec<Position> = agent.close.drain(..).collect();
+            let near = rows
+                .first()
+                .map(|&r| self.rows[r].anchor())
+                .or(close.first().copied());
+            // The last drone never fails, so an heir exists whenever there is work.
+            let (Some(near), Some(h)) = (near, near.and_then(|p| self.heir(f, view, p))) else {
+                continue;
+            };
+            // `near` is the first row's anchor: walk from whichever end the heir reaches first.
+            if let Some(&last) = rows.last() {
+                let end = self.work_end(h, view);
+                if octile(end, self.rows[last].anchor()) < octile(end, near) {
+                    rows.reverse();
                 }
             }
+            let heir = &mut self.agents[h];
+            heir.rows.extend(rows);
+            if !close.is_empty() {
+                heir.close.extend(close);
+                heir.toured = false;
+            }
         }
+    }
+
+    /// The live agent (other than `f`) whose work ends nearest to `near`; ties to the lower.
+    fn heir(&self, f: usize, view: &WorldView<'_>, near: Position) -> Option<usize> {
+        (0..self.agents.len())
+            .filter(|&h| h != f && self.agents[h].alive)
+            .min_by_key(|&h| octile(self.work_end(h, view), near))
+    }
+
+    /// Where agent `h` will be when its rows are done: its last row, or where it is now.
+    fn work_end(&self, h: usize, view: &WorldView<'_>) -> Position {
+        let agent = &self.agents[h];
+        if let Some(&r) = agent.rows.back() {
+            return self.rows[r].anchor();
+        }
+        find_drone(view.ensemble, Drone(h as u32 + 1))
+            .map(|i| view.ensemble[i].1.position().ground)
+            .unwrap_or_else(|| self.rows.first().map_or((0, 0), Row::anchor))
     }
 
     /// Where drone `k` must go next for its own work, or `None` when it has none left.
