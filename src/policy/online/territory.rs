@@ -54,6 +54,53 @@ pub(super) fn lane_rows(footprint: &Footprint) -> Vec<Row> {
     best.map(|(_, rows)| rows).unwrap_or_default()
 }
 
+/// Reorders `rows` (in lane order) so a drone starting at `start` walks them with short
+/// jumps: each lane is cut where its rows stop being adjacent (a ragged border or a hole),
+/// and the pieces are chained greedily, each next piece the one with the nearest end,
+/// walked from that end. Plain lane order would cross a gap to reach a lone row beyond it
+/// and come back.
+pub(super) fn chain_segments(rows: Vec<Row>, start: Position) -> Vec<Row> {
+    let mut segments: Vec<Vec<Row>> = Vec::new();
+    for row in rows {
+        let adjacent = segments.last().and_then(|s| s.last()).is_some_and(|prev| {
+            let (dx, dy) = (row.centre.0 - prev.centre.0, row.centre.1 - prev.centre.1);
+            (dx, dy) == row.along || (-dx, -dy) == row.along
+        });
+        match segments.last_mut() {
+            Some(segment) if adjacent => segment.push(row),
+            _ => segments.push(vec![row]),
+        }
+    }
+    let mut ordered = Vec::new();
+    let mut here = start;
+    let mut left: Vec<Option<Vec<Row>>> = segments.into_iter().map(Some).collect();
+    for _ in 0..left.len() {
+        // Nearest end of any remaining segment; ties to the earlier segment, then its head.
+        let (k, from_tail) = left
+            .iter()
+            .enumerate()
+            .filter_map(|(k, s)| s.as_ref().map(|s| (k, s)))
+            .flat_map(|(k, s)| {
+                let head = s[0].anchor();
+                let tail = s[s.len() - 1].anchor();
+                [
+                    (octile(here, head), k, false),
+                    (octile(here, tail), k, true),
+                ]
+            })
+            .min()
+            .map(|(_, k, from_tail)| (k, from_tail))
+            .expect("a segment is left");
+        let mut segment = left[k].take().expect("not yet taken");
+        if from_tail {
+            segment.reverse();
+        }
+        here = segment[segment.len() - 1].anchor();
+        ordered.extend(segment);
+    }
+    ordered
+}
+
 /// The rows of lanes along y (`transposed = false`: lanes are columns x..x+2) or along x,
 /// the first lane starting `phase` cells before the footprint's edge.
 fn lanes(footprint: &Footprint, transposed: bool, phase: i32) -> Vec<Row> {
@@ -172,5 +219,19 @@ mod tests {
         assert_eq!(ends[2], 30);
         let sizes = [ends[0], ends[1] - ends[0], ends[2] - ends[1]];
         assert!(sizes[0] > sizes[1] && sizes[1] > sizes[2], "{sizes:?}");
+    }
+
+    #[test]
+    fn a_lone_row_beyond_a_gap_is_visited_from_the_nearest_end() {
+        // Lane x = 0..2 has rows y = 0..2 and a lone row at y = 6; lane x = 3..5 all of them.
+        let env = parse("LLLLLL\nLLLLLL\nLLLLLL\n   LLL\n   LLL\n   LLL\nLLLLLL\n").unwrap();
+        let rows = lanes(env.footprint(), false, 0);
+        let chained = chain_segments(rows, (0, 0));
+        let centres: Vec<(i32, i32)> = chained.iter().map(|r| r.centre).collect();
+        assert_eq!(centres.len(), 11);
+        assert_eq!(&centres[..3], &[(1, 0), (1, 1), (1, 2)]);
+        // Then up the second lane, and the lone row last, from beside it.
+        assert_eq!(centres[3], (4, 0));
+        assert_eq!(centres[10], (1, 6));
     }
 }
