@@ -28,7 +28,7 @@ use crate::world::{
 use super::{PersistentPolicy, Policy};
 use motion::Motion;
 use strategy::{DensityWindow, Mode, Strategy};
-use territory::{Row, balanced_cuts, chain_segments, lane_rows};
+use territory::{Row, balanced_cuts, lane_rows};
 use tour::{octile, short_tour};
 
 /// The tunable parameters of [`OnlinePolicy`] (`--param` names in brackets).
@@ -117,7 +117,7 @@ impl Plan {
             .first()
             .map(|(_, s)| s.position().ground)
             .unwrap_or_else(|| footprint.default_start());
-        let rows = chain_segments(lane_rows(footprint), start);
+        let rows = lane_rows(footprint, start);
         let ends = balanced_cuts(&rows, start, drones, params.cell_cost);
         let mut begin = 0;
         let agents = ends

@@ -24,27 +24,23 @@ impl Row {
     }
 }
 
-/// Every row of the footprint in boustrophedon order: lanes three cells wide, the first
-/// walked one way, the next back, and so on, so consecutive rows are neighbours and a High
-/// drone walking them reveals three new cells per move. Lanes run North–South or East–West,
-/// whichever cuts the footprint into fewer rows (ragged borders make short rows, which cost
-/// a move for fewer cells).
-pub(super) fn lane_rows(footprint: &Footprint) -> Vec<Row> {
-    // Lanes aligned with a straight border waste no moves on half-empty rows along it, so
-    // every orientation and every offset of the lanes is tried.
-    // A row whose middle is out of bounds is seen from one of its own cells, which also
-    // looks into the next lane: it costs about a move more than its share.
-    let cost = |rows: &[Row]| {
-        let off_centre = rows
-            .iter()
-            .filter(|r| !footprint.contains(r.centre))
-            .count();
-        rows.len() + 2 * off_centre
+/// Every row of the footprint in walking order: lanes three cells wide, walked
+/// boustrophedon-wise (one way, then back) and chained across gaps by [`chain_segments`], so
+/// consecutive rows are mostly neighbours and a High drone walking them reveals three new
+/// cells per move. Lanes run North–South or East–West and start at one of three offsets,
+/// whichever walk from `start` is shortest (octile travel between consecutive rows: a
+/// ragged border makes short rows and gaps, which cost moves for few cells; penalising rows
+/// whose middle is out of bounds as well made the nominal maps slower).
+pub(super) fn lane_rows(footprint: &Footprint, start: Position) -> Vec<Row> {
+    let cost = |rows: &[Row]| -> u64 {
+        rows.windows(2)
+            .map(|w| octile(w[0].anchor(), w[1].anchor()))
+            .sum()
     };
-    let mut best: Option<(usize, Vec<Row>)> = None;
+    let mut best: Option<(u64, Vec<Row>)> = None;
     for transposed in [false, true] {
         for phase in 0..3 {
-            let rows = lanes(footprint, transposed, phase);
+            let rows = chain_segments(lanes(footprint, transposed, phase), start);
             let c = cost(&rows);
             if best.as_ref().is_none_or(|(b, _)| c < *b) {
                 best = Some((c, rows));
@@ -59,7 +55,7 @@ pub(super) fn lane_rows(footprint: &Footprint) -> Vec<Row> {
 /// and the pieces are chained greedily, each next piece the one with the nearest end,
 /// walked from that end. Plain lane order would cross a gap to reach a lone row beyond it
 /// and come back.
-pub(super) fn chain_segments(rows: Vec<Row>, start: Position) -> Vec<Row> {
+fn chain_segments(rows: Vec<Row>, start: Position) -> Vec<Row> {
     let mut segments: Vec<Vec<Row>> = Vec::new();
     for row in rows {
         let adjacent = segments.last().and_then(|s| s.last()).is_some_and(|prev| {
@@ -203,7 +199,7 @@ mod tests {
             "lanes x = -2..0 and 1..3"
         );
         let tall = parse("LL\nLL\nLL\nLL\n").unwrap();
-        let best = lane_rows(tall.footprint());
+        let best = lane_rows(tall.footprint(), (0, 0));
         assert_eq!(best.len(), 4);
         assert!(best.iter().all(|r| r.cells.len() == 2));
     }
@@ -212,7 +208,7 @@ mod tests {
     fn pieces_cover_every_row_and_far_pieces_are_shorter() {
         // A 30 × 3 strip: one East–West lane of 30 rows of 3 cells.
         let env = parse(&format!("{0}\n{0}\n{0}\n", "L".repeat(30))).unwrap();
-        let rows = lane_rows(env.footprint());
+        let rows = lane_rows(env.footprint(), (0, 0));
         assert_eq!(rows.len(), 30);
         let ends = balanced_cuts(&rows, (0, 0), 3, 6);
         assert_eq!(ends.len(), 3);
