@@ -98,7 +98,7 @@ const ENTRIES: &[PolicyEntry] = &[
     },
     PolicyEntry {
         name: "online",
-        summary: "territories over 3-wide lanes, High scan or Low sweep per region from the Close density seen, short tours of Close cells, work taken over from failed and busy drones",
+        summary: "re-plans as it learns: balanced lane territories, High scan or Low sweep per region by the Close density seen, short Close tours, work of failed and idle drones rebalanced",
         params: &[
             ParamDoc {
                 name: "close_percent",
