@@ -1,5 +1,6 @@
 //! Short tours over cells: nearest neighbour, then 2-opt
-//! (<https://en.wikipedia.org/wiki/2-opt>), with the octile distance as the travel time.
+//! (<https://en.wikipedia.org/wiki/2-opt>) and Or-opt (moving runs of up to three cells),
+//! with the octile distance as the travel time.
 
 use crate::world::Position;
 
@@ -30,9 +31,69 @@ pub(super) fn short_tour(from: Position, mut cells: Vec<Position>) -> Vec<Positi
         order.push(here);
     }
     if order.len() <= TWO_OPT_LIMIT {
-        two_opt(from, &mut order);
+        for _ in 0..3 {
+            two_opt(from, &mut order);
+            if !or_opt(from, &mut order) {
+                break;
+            }
+        }
     }
     order
+}
+
+/// Moves runs of 1 to 3 consecutive cells to the place (either way round) where they
+/// shorten the open path most; true when anything moved.
+fn or_opt(from: Position, path: &mut Vec<Position>) -> bool {
+    let d = |a: Option<Position>, b: Option<Position>| match (a, b) {
+        (Some(a), Some(b)) => octile(a, b) as i64,
+        _ => 0,
+    };
+    let mut moved = false;
+    for len in 1..=3usize {
+        let mut i = 0;
+        while i + len <= path.len() {
+            let n = path.len();
+            let get = |p: &Vec<Position>, k: isize| {
+                if k < 0 {
+                    Some(from)
+                } else {
+                    p.get(k as usize).copied()
+                }
+            };
+            let (ii, jj) = (i as isize, (i + len) as isize);
+            let (prev, first, last, next) =
+                (get(path, ii - 1), path[i], path[i + len - 1], get(path, jj));
+            let removed = d(prev, Some(first)) + d(Some(last), next) - d(prev, next);
+            // Best insertion between a and b elsewhere (gap k: between path[k-1] and path[k]).
+            let mut best: Option<(i64, usize, bool)> = None;
+            for k in 0..=n {
+                if k >= i && k <= i + len {
+                    continue;
+                }
+                let a = get(path, k as isize - 1);
+                let b = get(path, k as isize);
+                let plain = d(a, Some(first)) + d(Some(last), b) - d(a, b);
+                let flipped = d(a, Some(last)) + d(Some(first), b) - d(a, b);
+                for (cost, flip) in [(plain, false), (flipped, true)] {
+                    if cost < removed && best.is_none_or(|(c, _, _)| cost < c) {
+                        best = Some((cost, k, flip));
+                    }
+                }
+            }
+            if let Some((_, k, flip)) = best {
+                let mut run: Vec<Position> = path.drain(i..i + len).collect();
+                if flip {
+                    run.reverse();
+                }
+                let at = if k > i { k - len } else { k };
+                path.splice(at..at, run);
+                moved = true;
+            } else {
+                i += 1;
+            }
+        }
+    }
+    moved
 }
 
 /// Reverses segments while that shortens the open path `from → path[0] → … → path[n-1]`.
@@ -67,6 +128,13 @@ mod tests {
     #[test]
     fn octile_counts_diagonals_at_fourteen() {
         assert_eq!(octile((0, 0), (3, 1)), 34);
+    }
+
+    #[test]
+    fn or_opt_moves_a_stray_cell_into_place() {
+        let mut path = vec![(1, 0), (5, 0), (2, 0), (3, 0), (4, 0)];
+        assert!(or_opt((0, 0), &mut path));
+        assert_eq!(path, vec![(1, 0), (2, 0), (3, 0), (4, 0), (5, 0)]);
     }
 
     #[test]
