@@ -170,3 +170,24 @@ fn online_three_drone_coverage_time_on_the_sample_is_unchanged() {
         .sum();
     assert_eq!(total, 40624);
 }
+
+#[test]
+fn online_plans_afresh_after_cleanup_for_the_next_map() {
+    use oprc::world::WorldState;
+    let first = load(&nominal("testMixed2.env"));
+    let second = load(&nominal("testMixed15.env"));
+    let ctx = PolicyContext { drones: 3, seed: 0 };
+    let policy = build(&PolicySpec::named("online"), &ctx).unwrap();
+    let (done, mut policy) = Scenario::new(first, policy, &config(3)).unwrap().run();
+    assert!(done.completed);
+    let start = second.footprint().default_start();
+    policy.cleanup(&WorldState::new(second.clone(), start, 3).view(0));
+    let (carried, _) = Scenario::new(second.clone(), policy, &config(3))
+        .unwrap()
+        .run();
+    assert_eq!(
+        carried,
+        run(&second, &config(3)),
+        "nothing carries over between maps"
+    );
+}
