@@ -17,12 +17,12 @@
 //!
 //! | drones | dropout 0 | dropout 0.0005 |
 //! |---|---|---|
-//! | 1 | 11423, 2.49 | 11423, 2.49 (no failure can happen) |
-//! | 3 | 4224, 2.76 | 9965, 6.18 (seed 0 fails two drones by t = 1760 on every map) |
-//! | 8 | 1981, 2.55 | 2465, 3.09 |
+//! | 1 | 11322, 2.46 | 11322, 2.46 (no failure can happen) |
+//! | 3 | 4199, 2.74 | 9859, 6.10 (seed 0 fails two drones by t = 1760 on every map) |
+//! | 8 | 1986, 2.56 | 2444, 3.06 |
 //!
 //! Every run completes. The lower bound is weak on sparse maps (it counts a Far cell as an
-//! eighth of an action): there the ratio is about 3.3 with 3 drones, on the dense ones 1.5.
+//! eighth of an action): there the ratio is 3.25 with 3 drones (mean 3603), on the dense ones 1.51 (mean 5637).
 
 mod motion;
 mod rebalance;
