@@ -1,13 +1,14 @@
 //! The `online` policy: covers by territories and re-plans from what the drones learn.
 //!
-//! - The footprint is cut into 3-wide lanes walked boustrophedon-wise ([`territory`]); each
-//!   drone gets a contiguous piece of that walk, balanced by estimated work including the
-//!   travel from the shared start.
+//! - The footprint is cut into 3-wide lanes walked boustrophedon-wise and chained across
+//!   gaps ([`territory`]); each drone gets a contiguous piece of that walk, balanced by
+//!   estimated work including the travel from the shared start.
 //! - Row by row, a drone scans High or sweeps Low, from the Close density in its recent
 //!   window ([`strategy`]). Close cells it classifies from High join its own list, which it
 //!   covers at the end with a short tour ([`tour`]).
-//! - A drone that runs out of work takes half of the largest remaining piece; the work of a
-//!   drone that fails goes first ([`rebalance`]).
+//! - A drone that fails leaves its unfinished rows and Close cells to the live drone whose
+//!   work ends nearest. A drone that runs out of work takes half of the largest remaining
+//!   piece ([`rebalance`]); with nothing worth splitting it covers the nearest cell left.
 //!
 //! All state is kept between calls and updated only for drones that wait, so a call costs
 //! little; nothing iterates a hash map and nothing is random.
@@ -22,7 +23,8 @@
 //! | 8 | 1986, 2.56 | 2444, 3.06 |
 //!
 //! Every run completes. The lower bound is weak on sparse maps (it counts a Far cell as an
-//! eighth of an action): there the ratio is 3.25 with 3 drones (mean 3603), on the dense ones 1.51 (mean 5637).
+//! eighth of an action): with 3 drones the ratio is 3.25 on the 70 sparse maps (mean 3603)
+//! and 1.51 on the 29 dense ones (mean 5637).
 
 mod motion;
 mod rebalance;
