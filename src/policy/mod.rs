@@ -6,6 +6,7 @@
 mod high_cover;
 mod mfc;
 mod mstc;
+mod online;
 mod params;
 mod playback;
 mod random;
@@ -19,6 +20,7 @@ use crate::world::{NextActions, Time, WorldView};
 pub use high_cover::CoverAltitude;
 pub use mfc::MultiRobotForestCoverage;
 pub use mstc::MultiRobotSpanningTreeCoverage;
+pub use online::{OnlineParams, OnlinePolicy};
 pub use params::{ParamDoc, PolicyParams, parse_param};
 pub use playback::HistoryPlayback;
 pub use random::RandomPolicy;
