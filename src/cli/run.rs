@@ -7,8 +7,8 @@ use std::time::Instant;
 use anyhow::{Context, bail};
 use clap::Args;
 
-use crate::formats::env_file;
 use crate::bound::lower_bound;
+use crate::formats::env_file;
 use crate::formats::replay::{self, Replay};
 use crate::formats::result_line::ResultLine;
 use crate::policy::{PolicyContext, PolicySpec, build, parse_param};

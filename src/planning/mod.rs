@@ -1,6 +1,15 @@
 //! Planning on the grid, shared by policies and bounds: shortest times between drone
-//! positions under the action costs (10 cardinal, 14 diagonal, 10 vertical).
+//! positions under the action costs (10 cardinal, 14 diagonal, 10 vertical), sweep orders,
+//! balanced splits of work and short tours.
 
+mod boustrophedon;
 mod distance;
+mod partition;
+mod route;
+mod tour;
 
+pub use boustrophedon::boustrophedon;
 pub use distance::{DistanceField, ground_path};
+pub use partition::balanced_split;
+pub use route::{GroundDistance, chebyshev, octile, route, step_between, straight_route};
+pub use tour::{improve_open_tour, nearest_neighbour_tour};

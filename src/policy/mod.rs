@@ -3,6 +3,9 @@
 //! Each policy is its own module behind the [`Policy`] trait; [`registry`] builds one from a
 //! name and parameters for every command.
 
+mod crew;
+mod hsfp;
+mod lsp;
 mod params;
 mod playback;
 mod random;
@@ -11,6 +14,8 @@ mod script;
 
 use crate::world::{NextActions, Time, WorldView};
 
+pub use hsfp::HighSweepFirstPolicy;
+pub use lsp::LowSweepPolicy;
 pub use params::{ParamDoc, PolicyParams, parse_param};
 pub use playback::HistoryPlayback;
 pub use random::RandomPolicy;

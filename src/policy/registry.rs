@@ -6,7 +6,9 @@ use thiserror::Error;
 use crate::world::rng::{Stream, seeded};
 
 use super::params::{ParamDoc, Params, PolicyParams};
-use super::{PersistentPolicy, RandomPolicy, ScriptError, ScriptPolicy};
+use super::{
+    HighSweepFirstPolicy, LowSweepPolicy, PersistentPolicy, RandomPolicy, ScriptError, ScriptPolicy,
+};
 
 /// A policy named with its parameters, as recorded in a replay (`{"name": …, "params": {…}}`).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -105,6 +107,51 @@ const ENTRIES: &[PolicyEntry] = &[
         build: |p, ctx| {
             let text = p.str("script")?.ok_or(PolicyError::MissingScript)?;
             Ok(Box::new(ScriptPolicy::parse(text, ctx.drones)?))
+        },
+    },
+    PolicyEntry {
+        name: "lsp",
+        summary: "Low Sweep (thesis 3.1.2): snake column by column at Low; k drones split the sweep into balanced pieces",
+        params: &[ParamDoc {
+            name: "steal",
+            default: "true",
+            doc: "whether a drone that finishes its piece takes over the far end of the longest remaining one",
+        }],
+        build: |p, _| {
+            let steal = p.bool("steal")?.unwrap_or(true);
+            Ok(Box::new(LowSweepPolicy::new(steal)))
+        },
+    },
+    PolicyEntry {
+        name: "hsfp",
+        summary: "High Sweep First (thesis 3.1.1): sweep High lanes until nothing is Unseen, then tour the Close cells Low",
+        params: &[
+            ParamDoc {
+                name: "close_percent",
+                default: "50",
+                doc: "share of Close cells (0 to 100) assumed before any is seen, for dividing work among drones",
+            },
+            ParamDoc {
+                name: "steal",
+                default: "true",
+                doc: "whether a drone that finishes its work takes over the far end of another's",
+            },
+        ],
+        build: |p, _| {
+            let percent = p.u64("close_percent")?.unwrap_or(50);
+            if percent > 100 {
+                return Err(PolicyError::BadParam {
+                    policy: "hsfp".to_string(),
+                    param: "close_percent".to_string(),
+                    expected: "an integer from 0 to 100".to_string(),
+                    got: percent.to_string(),
+                });
+            }
+            let steal = p.bool("steal")?.unwrap_or(true);
+            Ok(Box::new(HighSweepFirstPolicy::new(
+                percent as f64 / 100.0,
+                steal,
+            )))
         },
     },
 ];

@@ -1,0 +1,631 @@
+//! `hsfp`, the High Sweep First Policy (thesis section 3.1.1): ascend, sweep at High until
+//! nothing is Unseen, then descend and cover the Classified Close cells with a short tour.
+//!
+//! The High sweep follows lanes three cells apart, so each High view covers new cells: the
+//! footprint's [`boustrophedon`] order with bands three columns wide. A drone always looks at
+//! the first Unseen cell *u* of its share of that order and flies to the High position, among
+//! those that see *u*, that reveals the most Unseen cells per step of flight (on a tie: the
+//! one nearest the lane's centre just beyond *u*, then the nearest). On the thesis's 3×3 map
+//! that is (1, 1), reached by NE, after which the drone descends over the Close centre
+//! (34 steps); on its 1×7 strip it flies East five times, descends, and tours the Close cells
+//! E, W, W, … (130 steps). The Low tour is the nearest-neighbour tour over exact ground
+//! distances, shortened by 2-opt and Or-opt ([`improve_open_tour`]).
+//!
+//! With k drones the order is cut into at most k contiguous territories of balanced
+//! estimated work ([`balanced_split`]: flight from the start, High sweeping, and the Low tour
+//! an assumed share of Close cells would need). Each drone sweeps its territory at High, then
+//! tours its Classified cells. A drone that fails leaves its unfinished work to the drone that
+//! will be free soonest; a drone with nothing left takes the far end of the remaining work
+//! (territory still to sweep, or the end of a tour) that finishes everything soonest.
+
+use std::collections::VecDeque;
+
+use crate::planning::{
+    DistanceField, GroundDistance, balanced_split, boustrophedon, chebyshev, improve_open_tour,
+    nearest_neighbour_tour, octile,
+};
+use crate::world::{
+    Action, Altitude, DetailReq, Drone, DronePosition, EnvironmentInfo, NextActions, Patch,
+    PatchInfo, Position, Time, VerticalDir, WorldView, find_drone,
+};
+
+use super::crew::{Leg, newly_failed};
+use super::{PersistentPolicy, Policy};
+
+/// Width of a High lane: a High drone sees a 3×3 block.
+const LANE: u32 = 3;
+/// Steps per cell of High sweeping: one 10-step move reveals a row of three cells.
+const HIGH_PER_CELL: f64 = 10.0 / 3.0;
+/// A steal must promise to finish at least this much sooner.
+const STEAL_GAIN: f64 = 30.0;
+/// After a steal finds nothing worth taking, the idle drone looks again this much later.
+const STEAL_RETRY: Time = 10;
+/// Weight, in cells, of the assumed Close share against the share seen so far.
+const PRIOR_CELLS: f64 = 20.0;
+const ASCEND: Action = Action::MoveVertical(VerticalDir::Ascend);
+const DESCEND: Action = Action::MoveVertical(VerticalDir::Descend);
+
+/// The High Sweep First Policy; see the module documentation.
+#[derive(Clone, Debug)]
+pub struct HighSweepFirstPolicy {
+    /// Assumed share of Close cells, for dividing work before anything is seen.
+    close_share: f64,
+    /// Whether drones that finish their work take over part of another's.
+    steal: bool,
+    plan: Option<Plan>,
+}
+
+impl HighSweepFirstPolicy {
+    /// A High Sweep First; `close_share` (0 to 1) is the share of Close cells assumed before
+    /// any is seen; `steal` lets idle drones take over the end of another's work.
+    pub fn new(close_share: f64, steal: bool) -> HighSweepFirstPolicy {
+        HighSweepFirstPolicy {
+            close_share: close_share.clamp(0.0, 1.0),
+            steal,
+            plan: None,
+        }
+    }
+}
+
+/// A unit of work of one drone.
+#[derive(Clone, Debug)]
+enum Job {
+    /// Sweep `order[start..end]` at High; `cursor` is the first cell that may be Unseen.
+    /// When nothing in it is Unseen it becomes the tour of its Classified cells.
+    Sweep {
+        start: usize,
+        cursor: usize,
+        end: usize,
+    },
+    /// Cover `cells[next..]` at Low, in order.
+    Tour { cells: Vec<Position>, next: usize },
+}
+
+#[derive(Clone, Debug)]
+struct Surveyor {
+    drone: Drone,
+    operational: bool,
+    jobs: VecDeque<Job>,
+    leg: Option<Leg>,
+    steal_after: Time,
+}
+
+/// Estimated steps of the work left, from what is known now.
+#[derive(Clone, Copy, Debug)]
+struct Rates {
+    /// Expected share of Close cells among the Unseen.
+    close_share: f64,
+    /// Steps of Low touring per Close cell: the spacing of Close cells at that share.
+    per_close: f64,
+}
+
+impl Rates {
+    fn at_share(close_share: f64) -> Rates {
+        let share = close_share.clamp(0.05, 1.0);
+        Rates {
+            close_share,
+            per_close: 10.0 / share.sqrt(),
+        }
+    }
+
+    /// The share of Close cells seen so far, pulled toward `prior` while little is seen.
+    fn from_knowledge(info: &EnvironmentInfo, prior: f64) -> Rates {
+        let (mut seen, mut close) = (0.0, 0.0);
+        for (_, k) in info.cells() {
+            match k {
+                PatchInfo::Unseen => continue,
+                PatchInfo::Classified(_) | PatchInfo::FullyObserved(Patch(DetailReq::Close)) => {
+                    close += 1.0
+                }
+                PatchInfo::FullyObserved(_) => {}
+            }
+            seen += 1.0;
+        }
+        Rates::at_share((close + prior * PRIOR_CELLS) / (seen + PRIOR_CELLS))
+    }
+
+    /// Work one cell of a territory still asks for.
+    fn cell(&self, k: Option<PatchInfo>) -> f64 {
+        match k {
+            Some(PatchInfo::Unseen) => HIGH_PER_CELL + self.close_share * self.per_close,
+            Some(PatchInfo::Classified(_)) => self.per_close,
+            _ => 0.0,
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+struct Plan {
+    order: Vec<Position>,
+    /// West edge of the first lane band.
+    x0: i32,
+    /// Per band of three columns: whether it is swept northward.
+    up: Vec<bool>,
+    crew: Vec<Surveyor>,
+    distance: GroundDistance,
+    close_prior: f64,
+}
+
+impl Plan {
+    fn new(view: &WorldView<'_>, close_prior: f64) -> Plan {
+        let footprint = view.info.footprint();
+        let start = view
+            .ensemble
+            .first()
+            .map_or(footprint.default_start(), |(_, s)| s.position().ground);
+        let order = boustrophedon(footprint, start, LANE);
+        let x0 = footprint.grid().origin().0;
+        let bands = (footprint.grid().width() as usize).div_ceil(LANE as usize);
+        let mut up = vec![true; bands];
+        let band = |p: Position| ((p.0 - x0) / LANE as i32) as usize;
+        for w in order.windows(2) {
+            if band(w[0]) == band(w[1]) && w[0].1 != w[1].1 {
+                up[band(w[0])] = w[1].1 > w[0].1;
+            }
+        }
+        let drones = view.ensemble.len();
+        let jobs = if drones <= 1 {
+            std::iter::once(0..order.len()).collect()
+        } else {
+            let from_start = DistanceField::new(
+                footprint,
+                DronePosition {
+                    ground: start,
+                    altitude: Altitude::Low,
+                },
+                false,
+            );
+            // In thirds of a step, so the High sweep's 10/3 steps per cell stay whole.
+            let rates = Rates::at_share(close_prior);
+            let per_cell = (3.0 * rates.cell(Some(PatchInfo::Unseen))).round() as u64;
+            let enter = |a: usize| {
+                let fly = from_start
+                    .time_to(DronePosition {
+                        ground: order[a],
+                        altitude: Altitude::Low,
+                    })
+                    .unwrap_or(Time::MAX / 8);
+                3 * (10 + fly)
+            };
+            balanced_split(order.len(), drones, enter, |a, b| per_cell * (b - a) as u64)
+        };
+        let mut jobs = jobs.into_iter();
+        let crew = view
+            .ensemble
+            .iter()
+            .map(|&(drone, _)| Surveyor {
+                drone,
+                operational: true,
+                jobs: jobs
+                    .next()
+                    .map(|r| Job::Sweep {
+                        start: r.start,
+                        cursor: r.start,
+                        end: r.end,
+                    })
+                    .into_iter()
+                    .collect(),
+                leg: None,
+                steal_after: 0,
+            })
+            .collect();
+        Plan {
+            order,
+            x0,
+            up,
+            crew,
+            distance: GroundDistance::new(),
+            close_prior,
+        }
+    }
+
+    /// A short Low tour through `cells` from `from` (nearest neighbour, then 2-opt and
+    /// Or-opt over exact ground distances).
+    fn tour(&mut self, view: &WorldView<'_>, from: Position, cells: &[Position]) -> Vec<Position> {
+        let footprint = view.info.footprint();
+        let mut tour = nearest_neighbour_tour(footprint, from, cells);
+        let lead = tour.first() != Some(&from);
+        if lead {
+            tour.insert(0, from);
+        }
+        let distance = &mut self.distance;
+        improve_open_tour(&mut tour, &mut |a, b| distance.between(footprint, a, b));
+        if lead {
+            tour.remove(0);
+        }
+        tour
+    }
+
+    /// The High position to fly to so as to see the Unseen cell `u`, from `from`.
+    fn vantage(&self, u: Position, from: Position, view: &WorldView<'_>) -> Position {
+        let footprint = view.info.footprint();
+        let band = ((u.0 - self.x0) / LANE as i32) as usize;
+        let centre = self.x0 + LANE as i32 * band as i32 + 1;
+        let ideal = (
+            centre,
+            u.1 + if self.up.get(band).copied().unwrap_or(true) {
+                1
+            } else {
+                -1
+            },
+        );
+        // (revealed, flight, distance from the ideal, position)
+        let mut best: Option<(u64, Time, u32, Position)> = None;
+        for dy in -1..=1 {
+            for dx in -1..=1 {
+                let p = (u.0 + dx, u.1 + dy);
+                if !footprint.contains(p) {
+                    continue;
+                }
+                // The octile time is exact on open ground, and a search per candidate per
+                // move would cost more than the choice is worth where the ground is broken.
+                let flight = octile(from, p);
+                if flight == 0 {
+                    continue;
+                }
+                let revealed = unseen_around(view.info, p);
+                let off = chebyshev(p, ideal);
+                let better = best.is_none_or(|(r, f, o, q)| {
+                    // More revealed per step of flight, compared without division.
+                    let (mine, theirs) = (revealed * f, r * flight);
+                    mine > theirs || (mine == theirs && (off, flight, p) < (o, f, q))
+                });
+                if better {
+                    best = Some((revealed, flight, off, p));
+                }
+            }
+        }
+        best.map_or(u, |(_, _, _, p)| p)
+    }
+
+    fn decide(
+        &mut self,
+        slot: usize,
+        at: DronePosition,
+        view: &WorldView<'_>,
+        steal: bool,
+    ) -> Option<Action> {
+        let info = view.info;
+        loop {
+            let Some(job) = self.crew[slot].jobs.front_mut() else {
+                if !steal || view.time < self.crew[slot].steal_after {
+                    return None;
+                }
+                if !self.steal(slot, at, view) {
+                    self.crew[slot].steal_after = view.time + STEAL_RETRY;
+                    return None;
+                }
+                continue;
+            };
+            match job {
+                Job::Sweep { start, cursor, end } => {
+                    while *cursor < *end && info.get(self.order[*cursor]) != Some(PatchInfo::Unseen)
+                    {
+                        *cursor += 1;
+                    }
+                    if *cursor < *end {
+                        if at.altitude == Altitude::Low {
+                            return Some(ASCEND);
+                        }
+                        let u = self.order[*cursor];
+                        let target = self.vantage(u, at.ground, view);
+                        let surveyor = &mut self.crew[slot];
+                        return Leg::toward(&mut surveyor.leg, info.footprint(), at.ground, target);
+                    }
+                    let classified: Vec<Position> = self.order[*start..*end]
+                        .iter()
+                        .copied()
+                        .filter(|&p| matches!(info.get(p), Some(PatchInfo::Classified(_))))
+                        .collect();
+                    let cells = self.tour(view, at.ground, &classified);
+                    self.crew[slot].jobs[0] = Job::Tour { cells, next: 0 };
+                }
+                Job::Tour { cells, next } => {
+                    while *next < cells.len()
+                        && info.get(cells[*next]).is_none_or(|k| k.is_fully_observed())
+                    {
+                        *next += 1;
+                    }
+                    if *next == cells.len() {
+                        self.crew[slot].jobs.pop_front();
+                        continue;
+                    }
+                    if at.altitude == Altitude::High {
+                        return Some(DESCEND);
+                    }
+                    let target = cells[*next];
+                    let surveyor = &mut self.crew[slot];
+                    return Leg::toward(&mut surveyor.leg, info.footprint(), at.ground, target);
+                }
+            }
+        }
+    }
+
+    /// Estimated steps of `job` left for a drone at `at` (altitude included), and where and
+    /// at which altitude it ends.
+    fn job_work(
+        &self,
+        job: &Job,
+        at: DronePosition,
+        info: &EnvironmentInfo,
+        rates: &Rates,
+    ) -> (f64, DronePosition) {
+        match job {
+            Job::Sweep { start, cursor, end } => {
+                let climb = if at.altitude == Altitude::Low {
+                    10.0
+                } else {
+                    0.0
+                };
+                let first = self.order[(*cursor).min(end - 1)];
+                let work: f64 = self.order[*start..*end]
+                    .iter()
+                    .map(|&p| rates.cell(info.get(p)))
+                    .sum();
+                let end_at = DronePosition {
+                    ground: self.order[end - 1],
+                    altitude: Altitude::Low,
+                };
+                (climb + octile(at.ground, first) as f64 + work, end_at)
+            }
+            Job::Tour { cells, next } => {
+                let Some(&first) = cells.get(*next) else {
+                    return (0.0, at);
+                };
+                let drop = if at.altitude == Altitude::High {
+                    10.0
+                } else {
+                    0.0
+                };
+                let path: Time = cells[*next..].windows(2).map(|w| octile(w[0], w[1])).sum();
+                let end_at = DronePosition {
+                    ground: cells[cells.len() - 1],
+                    altitude: Altitude::Low,
+                };
+                (drop + (octile(at.ground, first) + path) as f64, end_at)
+            }
+        }
+    }
+
+    /// When `slot`'s drone will have done all its jobs, and where it will be then.
+    fn finish(&self, slot: usize, view: &WorldView<'_>, rates: &Rates) -> (f64, DronePosition) {
+        self.finish_of(slot, view, rates, self.crew[slot].jobs.iter())
+    }
+
+    /// When `slot`'s drone would have done `jobs`, and where it would be then.
+    fn finish_of<'j>(
+        &self,
+        slot: usize,
+        view: &WorldView<'_>,
+        rates: &Rates,
+        jobs: impl Iterator<Item = &'j Job>,
+    ) -> (f64, DronePosition) {
+        let surveyor = &self.crew[slot];
+        let status = find_drone(view.ensemble, surveyor.drone).map(|i| view.ensemble[i].1);
+        let Some(status) = status else {
+            let nowhere = DronePosition {
+                ground: self.order[0],
+                altitude: Altitude::Low,
+            };
+            return (f64::INFINITY, nowhere);
+        };
+        let mut t = (view.time + Time::from(status.steps_remaining())) as f64;
+        let mut at = status.position();
+        for job in jobs {
+            let (work, end) = self.job_work(job, at, view.info, rates);
+            t += work;
+            at = end;
+        }
+        (t, at)
+    }
+
+    fn first_cell(&self, job: &Job) -> Option<Position> {
+        match job {
+            Job::Sweep { cursor, end, .. } => (cursor < end).then(|| self.order[*cursor]),
+            Job::Tour { cells, next } => cells.get(*next).copied(),
+        }
+    }
+
+    /// Hands each job of a drone that failed to the drone, and the place in its queue (after
+    /// the job it is doing), that would finish it soonest; a territory that continues one
+    /// the heir already has joins it, so its sweep carries straight on.
+    fn reassign_failed(&mut self, view: &WorldView<'_>) {
+        let failed: Vec<usize> = newly_failed(
+            self.crew
+                .iter()
+                .enumerate()
+                .map(|(i, s)| (i, s.drone, s.operational)),
+            view.ensemble,
+        )
+        .collect();
+        if failed.is_empty() {
+            return;
+        }
+        let rates = Rates::from_knowledge(view.info, self.close_prior);
+        for slot in failed {
+            self.crew[slot].operational = false;
+            self.crew[slot].leg = None;
+            let orphans = std::mem::take(&mut self.crew[slot].jobs);
+            for job in orphans {
+                if self.first_cell(&job).is_none() {
+                    continue;
+                }
+                let mut best: Option<(f64, usize, usize)> = None;
+                for heir in (0..self.crew.len()).filter(|&i| self.crew[i].operational) {
+                    let jobs = &self.crew[heir].jobs;
+                    for index in usize::from(!jobs.is_empty())..=jobs.len() {
+                        let queue = jobs
+                            .iter()
+                            .take(index)
+                            .chain(std::iter::once(&job))
+                            .chain(jobs.iter().skip(index));
+                        let (t, _) = self.finish_of(heir, view, &rates, queue);
+                        if best.is_none_or(|(b, _, _)| t < b) {
+                            best = Some((t, heir, index));
+                        }
+                    }
+                }
+                if let Some((_, heir, index)) = best {
+                    self.crew[heir].jobs.insert(index, job);
+                    join_contiguous(&mut self.crew[heir].jobs);
+                }
+            }
+        }
+    }
+
+    /// Lets the idle drone in `slot`, at `at`, take the far end of another drone's last job
+    /// when that finishes both sooner. Returns whether it took something.
+    fn steal(&mut self, slot: usize, at: DronePosition, view: &WorldView<'_>) -> bool {
+        let now = view.time as f64;
+        let rates = Rates::from_knowledge(view.info, self.close_prior);
+        let info = view.info;
+        let mut best: Option<(f64, usize, usize)> = None; // (finish of both, victim, cut)
+        for v in 0..self.crew.len() {
+            let victim = &self.crew[v];
+            if v == slot || !victim.operational {
+                continue;
+            }
+            let Some(last) = victim.jobs.back() else {
+                continue;
+            };
+            let (finish, _) = self.finish(v, view, &rates);
+            let only = victim.jobs.len() == 1;
+            let mut consider = |both: f64, cut: usize| {
+                if both + STEAL_GAIN <= finish && best.is_none_or(|(b, _, _)| both < b) {
+                    best = Some((both, v, cut));
+                }
+            };
+            match last {
+                Job::Sweep { start, cursor, end } => {
+                    let climb = if at.altitude == Altitude::Low {
+                        10.0
+                    } else {
+                        0.0
+                    };
+                    // The victim keeps at least the cell it is working toward.
+                    let lowest = if only { cursor + 1 } else { *start };
+                    let mut tail = 0.0;
+                    for cut in (lowest..*end).rev() {
+                        tail += rates.cell(info.get(self.order[cut]));
+                        let thief = now + climb + octile(at.ground, self.order[cut]) as f64 + tail;
+                        consider((finish - tail).max(thief), cut);
+                    }
+                }
+                Job::Tour { cells, next } => {
+                    let drop = if at.altitude == Altitude::High {
+                        10.0
+                    } else {
+                        0.0
+                    };
+                    let lowest = if only { next + 1 } else { *next };
+                    let mut tail = 0.0;
+                    for cut in (lowest..cells.len()).rev() {
+                        if cut + 1 < cells.len() {
+                            tail += octile(cells[cut], cells[cut + 1]) as f64;
+                        }
+                        let link = if cut > 0 {
+                            octile(cells[cut - 1], cells[cut]) as f64
+                        } else {
+                            0.0
+                        };
+                        let thief = now + drop + octile(at.ground, cells[cut]) as f64 + tail;
+                        consider((finish - tail - link).max(thief), cut);
+                    }
+                }
+            }
+        }
+        let Some((_, v, cut)) = best else {
+            return false;
+        };
+        let taken = match self.crew[v].jobs.back_mut() {
+            Some(Job::Sweep { start, end, .. }) => {
+                let taken = Job::Sweep {
+                    start: cut,
+                    cursor: cut,
+                    end: *end,
+                };
+                *end = cut;
+                if *start == cut {
+                    self.crew[v].jobs.pop_back();
+                }
+                taken
+            }
+            Some(Job::Tour { cells, next }) => {
+                let tail = cells.split_off(cut);
+                if *next >= cells.len() {
+                    self.crew[v].jobs.pop_back();
+                }
+                let cells = self.tour(view, at.ground, &tail);
+                Job::Tour { cells, next: 0 }
+            }
+            None => return false,
+        };
+        self.crew[slot].jobs.push_back(taken);
+        true
+    }
+}
+
+/// Joins each territory still to sweep with the one after it when that one continues it in
+/// the sweep order.
+fn join_contiguous(jobs: &mut VecDeque<Job>) {
+    let mut i = 0;
+    while i + 1 < jobs.len() {
+        if let (
+            Job::Sweep { end, .. },
+            Job::Sweep {
+                start,
+                end: next_end,
+                ..
+            },
+        ) = (&jobs[i], &jobs[i + 1])
+            && end == start
+        {
+            let next_end = *next_end;
+            if let Job::Sweep { end, .. } = &mut jobs[i] {
+                *end = next_end;
+            }
+            jobs.remove(i + 1);
+        } else {
+            i += 1;
+        }
+    }
+}
+
+/// Unseen cells in the 3×3 block a High drone over `p` sees.
+fn unseen_around(info: &EnvironmentInfo, p: Position) -> u64 {
+    let mut n = 0;
+    for dy in -1..=1 {
+        for dx in -1..=1 {
+            if info.get((p.0 + dx, p.1 + dy)) == Some(PatchInfo::Unseen) {
+                n += 1;
+            }
+        }
+    }
+    n
+}
+
+impl Policy for HighSweepFirstPolicy {
+    fn next_move(&mut self, view: &WorldView<'_>) -> NextActions {
+        let plan = self
+            .plan
+            .get_or_insert_with(|| Plan::new(view, self.close_share));
+        plan.reassign_failed(view);
+        let mut actions = NextActions::new();
+        for (drone, at) in view.waiting_drones() {
+            let Some(slot) = plan.crew.iter().position(|s| s.drone == drone) else {
+                continue;
+            };
+            if let Some(action) = plan.decide(slot, at, view, self.steal) {
+                actions.push((drone, action));
+            }
+        }
+        actions
+    }
+}
+
+impl PersistentPolicy for HighSweepFirstPolicy {
+    /// The sweep is planned from each scenario's own footprint; nothing carries over.
+    fn cleanup(&mut self, _next: &WorldView<'_>) {
+        self.plan = None;
+    }
+}
