@@ -13,8 +13,8 @@ use crate::formats::replay::{self, Replay};
 use crate::formats::result_line::ResultLine;
 use crate::policy::{PolicyContext, PolicySpec, build, parse_param};
 use crate::world::{
-    DEFAULT_TIME_LIMIT, Drone, Failure, Position, Scenario, ScenarioConfig, ScenarioError,
-    Stepping, Time,
+    DEFAULT_TIME_LIMIT, Drone, Failure, MAX_DRONES, MAX_TIME_LIMIT, Position, Scenario,
+    ScenarioConfig, ScenarioError, Stepping, Time,
 };
 
 #[derive(Args, Debug)]
@@ -34,7 +34,7 @@ pub struct RunArgs {
     #[arg(long, value_name = "FILE")]
     script_file: Option<PathBuf>,
     /// Number of drones.
-    #[arg(long, short, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    #[arg(long, short, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_DRONES)))]
     drones: u32,
     /// Seed of every random draw (dropout, random policies).
     #[arg(long, default_value_t = 0)]
@@ -49,7 +49,8 @@ pub struct RunArgs {
     #[arg(long, value_name = "X,Y", value_parser = parse_position)]
     start: Option<Position>,
     /// Stop an incomplete scenario at this time.
-    #[arg(long, default_value_t = DEFAULT_TIME_LIMIT, value_name = "T")]
+    #[arg(long, default_value_t = DEFAULT_TIME_LIMIT, value_name = "T",
+          value_parser = clap::value_parser!(u64).range(1..=MAX_TIME_LIMIT))]
     time_limit: Time,
     /// Write the replay to this file.
     #[arg(long, value_name = "FILE")]
@@ -63,11 +64,11 @@ pub struct RunArgs {
     step_by_step: bool,
 }
 
-fn parse_param_arg(text: &str) -> Result<(String, serde_json::Value), String> {
+pub(super) fn parse_param_arg(text: &str) -> Result<(String, serde_json::Value), String> {
     parse_param(text).ok_or_else(|| "expected KEY=VALUE, e.g. seed=3".to_string())
 }
 
-fn parse_probability(text: &str) -> Result<f64, String> {
+pub(super) fn parse_probability(text: &str) -> Result<f64, String> {
     match text.parse::<f64>() {
         Ok(p) if (0.0..=1.0).contains(&p) => Ok(p),
         _ => Err("expected a probability from 0 to 1, e.g. 0.0005".to_string()),
@@ -87,7 +88,7 @@ fn parse_failure(text: &str) -> Result<Failure, String> {
     }
 }
 
-fn parse_position(text: &str) -> Result<Position, String> {
+pub(super) fn parse_position(text: &str) -> Result<Position, String> {
     text.split_once(',')
         .and_then(|(x, y)| Some((x.trim().parse().ok()?, y.trim().parse().ok()?)))
         .ok_or_else(|| "expected X,Y, e.g. 0,0".to_string())
@@ -160,6 +161,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<i32> {
     let line = ResultLine {
         env: args.env.display().to_string(),
         policy: spec.name.clone(),
+        params: spec.params.clone(),
         drones: args.drones,
         seed: args.seed,
         dropout: args.dropout,
@@ -172,6 +174,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<i32> {
         failures: outcome.failures.len(),
         wall_ms: (wall_ms * 1000.0).round() / 1000.0,
         replay: args.replay.as_ref().map(|p| p.display().to_string()),
+        error: None,
     };
     if args.json {
         super::emit(&format!("{}\n", serde_json::to_string(&line)?))?;
