@@ -245,8 +245,23 @@ impl<'d, D: FnMut(Position, Position) -> Time> LocalSearch<'d, D> {
     /// applied if it shortens the tour.
     fn two_opt(&mut self, a: u32) -> bool {
         let i = self.at[a as usize] as usize;
+        // A move gives a a new edge to c; it can only pay when that edge is shorter than the
+        // edge of a's it replaces, and the nearest cells come first, so the scan stops at the
+        // first c as far as a's longer edge (the last cell's end move replaces c's edge and is
+        // always tried).
+        let succ = self.tour.get(i + 1).copied();
+        let pred = i.checked_sub(1).map(|k| self.tour[k]);
+        let succ_edge = succ.map(|x| self.d(a, x));
+        let pred_edge = pred.map(|x| self.d(x, a));
+        let reach = match (succ_edge, pred_edge) {
+            (None, _) => i64::MAX,
+            (Some(x), p) => x.max(p.unwrap_or(0)),
+        };
         for k in 0..self.near[a as usize].len() {
             let c = self.near[a as usize][k];
+            if octile(self.cells[a as usize], self.cells[c as usize]) as i64 >= reach {
+                break;
+            }
             let j = self.at[c as usize] as usize;
             let t = |k: usize| self.tour[k];
             let next = |k: usize| self.tour.get(k + 1).copied();
@@ -330,12 +345,27 @@ impl<'d, D: FnMut(Position, Position) -> Time> LocalSearch<'d, D> {
         let (first, last) = (self.tour[s], self.tour[s + len - 1]);
         let prev = self.tour[s - 1];
         let next = self.tour.get(s + len).copied();
+        // What taking the run out saves; a place for it must cost less, and one of its new
+        // edges joins the run to a nearby cell, so only cells nearer than that are tried.
+        let saved = self.d(prev, first)
+            + match next {
+                Some(x) => self.d(last, x) - self.d(prev, x),
+                None => 0,
+            };
+        if saved <= 0 {
+            return false;
+        }
         let mut best: Option<(i64, usize, bool)> = None;
-        let candidates: Vec<u32> = self.near[first as usize]
-            .iter()
-            .chain(&self.near[last as usize])
-            .copied()
-            .collect();
+        let cells = &self.cells;
+        let within = |end: u32| {
+            self.near[end as usize]
+                .iter()
+                .copied()
+                .take_while(move |&c| {
+                    (octile(cells[end as usize], cells[c as usize]) as i64) < saved
+                })
+        };
+        let candidates: Vec<u32> = within(first).chain(within(last)).collect();
         for c in candidates {
             let j = self.at[c as usize] as usize;
             // Edges (j - 1, j) and (j, j + 1), outside the run and not the run's own edges.
