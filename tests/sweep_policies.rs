@@ -201,7 +201,8 @@ const NOMINAL_SAMPLE: [&str; 5] = [
 ];
 
 #[test]
-fn both_policies_complete_every_example_and_sampled_nominal_map_with_1_3_and_8_drones() {
+fn both_policies_complete_every_example_and_sampled_nominal_map_with_1_3_and_8_drones_within_the_bound()
+ {
     let mut names = valid_examples();
     names.extend(NOMINAL_SAMPLE.iter().map(|s| s.to_string()));
     for name in &names {
@@ -213,6 +214,8 @@ fn both_policies_complete_every_example_and_sampled_nominal_map_with_1_3_and_8_d
                     let case = format!("{policy} on {name}, {drones} drones, dropout {dropout}");
                     assert!(outcome.completed, "{case} did not complete");
                     assert_eq!(outcome.rejected, 0, "{case} had rejected commands");
+                    let bound = lower_bound(&env, env.footprint().default_start(), drones);
+                    assert!(outcome.time >= bound.value(), "{case} beat the lower bound");
                 }
             }
         }
