@@ -144,6 +144,8 @@ struct Plan {
     crew: Vec<Surveyor>,
     distance: GroundDistance,
     close_prior: f64,
+    /// The work estimate of the last time step that needed one (a scan of the map).
+    rates: Option<(Time, Rates)>,
 }
 
 impl Plan {
@@ -216,6 +218,19 @@ impl Plan {
             crew,
             distance: GroundDistance::new(),
             close_prior,
+            rates: None,
+        }
+    }
+
+    /// The work estimate for this time step, computed once per step however many drones ask.
+    fn rates(&mut self, view: &WorldView<'_>) -> Rates {
+        match self.rates {
+            Some((t, rates)) if t == view.time => rates,
+            _ => {
+                let rates = Rates::from_knowledge(view.info, self.close_prior);
+                self.rates = Some((view.time, rates));
+                rates
+            }
         }
     }
 
@@ -421,7 +436,10 @@ impl Plan {
 
     fn first_cell(&self, job: &Job) -> Option<Position> {
         match job {
-            Job::Sweep { cursor, end, .. } => (cursor < end).then(|| self.order[*cursor]),
+            // A territory seen to the end still has its tour to do, from where it begins.
+            Job::Sweep { start, cursor, end } => {
+                (start < end).then(|| self.order[(*cursor).min(end - 1)])
+            }
             Job::Tour { cells, next } => cells.get(*next).copied(),
         }
     }
@@ -441,7 +459,7 @@ impl Plan {
         if failed.is_empty() {
             return;
         }
-        let rates = Rates::from_knowledge(view.info, self.close_prior);
+        let rates = self.rates(view);
         for slot in failed {
             self.crew[slot].operational = false;
             self.crew[slot].leg = None;
@@ -477,7 +495,7 @@ impl Plan {
     /// when that finishes both sooner. Returns whether it took something.
     fn steal(&mut self, slot: usize, at: DronePosition, view: &WorldView<'_>) -> bool {
         let now = view.time as f64;
-        let rates = Rates::from_knowledge(view.info, self.close_prior);
+        let rates = self.rates(view);
         let info = view.info;
         let mut best: Option<(f64, usize, usize)> = None; // (finish of both, victim, cut)
         for v in 0..self.crew.len() {
