@@ -4,6 +4,7 @@
 mod batch;
 mod bound;
 mod demo;
+mod export;
 mod generate;
 mod run;
 mod summarize;
@@ -48,6 +49,8 @@ enum Command {
     Bound(bound::BoundArgs),
     /// Re-simulate replays and check that their recorded results hold.
     Verify(verify::VerifyArgs),
+    /// Write PNG frames (and optionally an animated GIF) of a replay; needs no display.
+    Export(export::ExportArgs),
     /// List the policies.
     Policies {
         /// Also list each policy's parameters.
@@ -83,6 +86,7 @@ pub fn main() -> i32 {
         Some(Command::Verify(args)) => verify::run(args),
         Some(Command::Bound(args)) => bound::run(args),
         Some(Command::Generate(args)) => generate::run(args),
+        Some(Command::Export(args)) => export::run(args),
         Some(Command::Policies { verbose }) => policies(verbose),
     };
     match result {

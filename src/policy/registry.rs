@@ -7,7 +7,9 @@ use crate::world::rng::{Stream, seeded};
 
 use super::params::{ParamDoc, Params, PolicyParams};
 use super::{
-    HighSweepFirstPolicy, LowSweepPolicy, PersistentPolicy, RandomPolicy, ScriptError, ScriptPolicy,
+    CoverAltitude, HighSweepFirstPolicy, LowSweepPolicy, MultiRobotForestCoverage,
+    MultiRobotSpanningTreeCoverage, PersistentPolicy, RandomPolicy, ScriptError, ScriptPolicy,
+    SpanningTreeCoverage,
 };
 
 /// A policy named with its parameters, as recorded in a replay (`{"name": …, "params": {…}}`).
@@ -70,6 +72,32 @@ pub struct PolicyEntry {
     pub params: &'static [ParamDoc],
     build: Builder,
 }
+
+/// The `altitude` parameter of the spanning-tree family.
+const ALTITUDE: ParamDoc = ParamDoc {
+    name: "altitude",
+    default: "low",
+    doc: "low: cover every cell at Low; high: cover 3x3 squares at High, then visit at Low the cells still not covered (Classified Close ones)",
+};
+
+/// Reads the `altitude` parameter.
+fn altitude(p: &Params<'_>, policy: &str) -> Result<CoverAltitude, PolicyError> {
+    match p.str("altitude")? {
+        None => Ok(CoverAltitude::Low),
+        Some(text) => CoverAltitude::parse(text).ok_or_else(|| PolicyError::BadParam {
+            policy: policy.to_string(),
+            param: "altitude".to_string(),
+            expected: "low or high".to_string(),
+            got: format!("\"{text}\""),
+        }),
+    }
+}
+
+const REBALANCE: ParamDoc = ParamDoc {
+    name: "rebalance",
+    default: "true",
+    doc: "a drone that runs out of cells takes the far end of the longest queue (false: the plain algorithm)",
+};
 
 const ENTRIES: &[PolicyEntry] = &[
     PolicyEntry {
@@ -151,6 +179,36 @@ const ENTRIES: &[PolicyEntry] = &[
             Ok(Box::new(HighSweepFirstPolicy::new(
                 percent as f64 / 100.0,
                 steal,
+            )))
+        },
+    },
+    PolicyEntry {
+        name: "stc",
+        summary: "Spanning Tree Coverage: circumnavigate a tree of 2x2 blocks (k drones: half fly the loop forward, half backward)",
+        params: &[ALTITUDE],
+        build: |p, _| Ok(Box::new(SpanningTreeCoverage::new(altitude(p, "stc")?))),
+    },
+    PolicyEntry {
+        name: "mstc",
+        summary: "Multi-robot STC: one shared loop cut into balanced segments, flight from the start included",
+        params: &[REBALANCE, ALTITUDE],
+        build: |p, _| {
+            let rebalance = p.bool("rebalance")?.unwrap_or(true);
+            Ok(Box::new(MultiRobotSpanningTreeCoverage::new(
+                rebalance,
+                altitude(p, "mstc")?,
+            )))
+        },
+    },
+    PolicyEntry {
+        name: "mfc",
+        summary: "Multi-robot Forest Coverage: the STC tree cut into one balanced subtree per drone, flight from the start included",
+        params: &[REBALANCE, ALTITUDE],
+        build: |p, _| {
+            let rebalance = p.bool("rebalance")?.unwrap_or(true);
+            Ok(Box::new(MultiRobotForestCoverage::new(
+                rebalance,
+                altitude(p, "mfc")?,
             )))
         },
     },
