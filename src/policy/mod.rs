@@ -3,7 +3,10 @@
 //! Each policy is its own module behind the [`Policy`] trait; [`registry`] builds one from a
 //! name and parameters for every command.
 
+mod crew;
 mod high_cover;
+mod hsfp;
+mod lsp;
 mod mfc;
 mod mstc;
 mod online;
@@ -18,6 +21,8 @@ mod tour_follower;
 use crate::world::{NextActions, Time, WorldView};
 
 pub use high_cover::CoverAltitude;
+pub use hsfp::HighSweepFirstPolicy;
+pub use lsp::LowSweepPolicy;
 pub use mfc::MultiRobotForestCoverage;
 pub use mstc::MultiRobotSpanningTreeCoverage;
 pub use online::{OnlineParams, OnlinePolicy};
