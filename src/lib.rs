@@ -12,4 +12,5 @@ pub mod generate;
 pub mod planning;
 pub mod policy;
 pub mod render;
+pub mod viewer;
 pub mod world;

@@ -48,6 +48,16 @@ pub struct ExportArgs {
     /// Playback speed in time steps per second: a frame every speed/fps steps.
     #[arg(long, value_name = "S", value_parser = parse_positive)]
     speed: Option<f64>,
+    /// Who draws: `cpu` (no display needed) or `gl` (macroquad offscreen; needs a display).
+    #[arg(long, value_enum, default_value_t = Renderer::Cpu)]
+    renderer: Renderer,
+}
+
+/// The renderers of `oprc export`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Renderer {
+    Cpu,
+    Gl,
 }
 
 fn parse_positive(text: &str) -> Result<f64, String> {
@@ -106,6 +116,9 @@ pub fn run(args: ExportArgs) -> anyhow::Result<i32> {
         None => None,
     };
 
+    if args.renderer == Renderer::Gl {
+        return run_gl(&args, timeline, times, digits, layout, every);
+    }
     let progress = ProgressBar::new(times.len() as u64);
     progress.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} frames, {per_sec}, eta {eta}")
@@ -147,6 +160,54 @@ pub fn run(args: ExportArgs) -> anyhow::Result<i32> {
     }
     super::emit(&summary)?;
     Ok(0)
+}
+
+/// `--renderer gl`: the same frames drawn by macroquad into a render target and read back.
+fn run_gl(
+    args: &ExportArgs,
+    timeline: Timeline,
+    times: Vec<Time>,
+    digits: usize,
+    layout: Layout,
+    every: Time,
+) -> anyhow::Result<i32> {
+    if args.gif.is_some() {
+        bail!("--gif needs the CPU renderer; leave out --renderer gl");
+    }
+    #[cfg(not(feature = "viewer"))]
+    {
+        let _ = (timeline, times, digits, layout, every);
+        bail!(
+            "this oprc was built without the viewer (cargo feature `viewer`), so --renderer gl is not available; use --renderer cpu"
+        )
+    }
+    #[cfg(feature = "viewer")]
+    {
+        let count = times.len();
+        let from = times.first().copied().unwrap_or(0);
+        let to = times.last().copied().unwrap_or(0);
+        let scene_times = times.clone();
+        let out = args.out.clone();
+        crate::viewer::window::render_offscreen(
+            layout.width,
+            layout.height,
+            move |i| {
+                let t = *scene_times.get(i)?;
+                let frame = timeline.frame_at(t);
+                Some(Scene::of(&frame, &layout, &SceneOptions::default()))
+            },
+            move |i, image| {
+                let path = out.join(frame_name(times[i], digits));
+                write_atomically_unsynced(&path, &encode_png(&image))
+                    .with_context(|| format!("cannot write frame {}", path.display()))
+            },
+        )?;
+        super::emit(&format!(
+            "wrote {count} frames to {} (t = {from} to {to}, every {every} steps, gl)\n",
+            args.out.display()
+        ))?;
+        Ok(0)
+    }
 }
 
 /// Quantizes one image for the GIF (the slow part, so it runs in parallel).

@@ -7,6 +7,7 @@ mod generate;
 mod run;
 mod text;
 mod verify;
+mod view;
 
 use std::io::Write;
 
@@ -20,7 +21,7 @@ use crate::policy::registry::registry;
     version,
     about = "Multi-drone coverage simulator with two altitudes and unknown detail requirements",
     long_about = "Multi-drone coverage simulator with two altitudes and unknown detail \
-                  requirements.\n\nWith no command, runs a built-in demo scenario."
+                  requirements.\n\nWith no command, opens the viewer on a built-in demo (in the terminal without the viewer feature)."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -37,6 +38,10 @@ enum Command {
     Verify(verify::VerifyArgs),
     /// Write PNG frames (and optionally an animated GIF) of a replay; needs no display.
     Export(export::ExportArgs),
+    /// Open the viewer window on a replay (.json), or on an environment (.env) run live.
+    View(view::ViewArgs),
+    /// Run a policy live in the viewer window, or command the drones by hand (--manual).
+    Play(view::PlayArgs),
     /// List the policies.
     Policies {
         /// Also list each policy's parameters.
@@ -65,7 +70,10 @@ pub fn main() -> i32 {
         Err(e) => return usage_error(e),
     };
     let result = match cli.command {
+        None if cfg!(feature = "viewer") => view::demo(),
         None => demo::run(),
+        Some(Command::View(args)) => view::view(args),
+        Some(Command::Play(args)) => view::play(args),
         Some(Command::Run(args)) => run::run(args),
         Some(Command::Verify(args)) => verify::run(args),
         Some(Command::Generate(args)) => generate::run(args),

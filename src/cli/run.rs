@@ -63,18 +63,18 @@ pub struct RunArgs {
     step_by_step: bool,
 }
 
-fn parse_param_arg(text: &str) -> Result<(String, serde_json::Value), String> {
+pub(super) fn parse_param_arg(text: &str) -> Result<(String, serde_json::Value), String> {
     parse_param(text).ok_or_else(|| "expected KEY=VALUE, e.g. seed=3".to_string())
 }
 
-fn parse_probability(text: &str) -> Result<f64, String> {
+pub(super) fn parse_probability(text: &str) -> Result<f64, String> {
     match text.parse::<f64>() {
         Ok(p) if (0.0..=1.0).contains(&p) => Ok(p),
         _ => Err("expected a probability from 0 to 1, e.g. 0.0005".to_string()),
     }
 }
 
-fn parse_failure(text: &str) -> Result<Failure, String> {
+pub(super) fn parse_failure(text: &str) -> Result<Failure, String> {
     let parsed = text
         .split_once('@')
         .and_then(|(id, t)| Some((id.parse::<u32>().ok()?, t.parse::<Time>().ok()?)));

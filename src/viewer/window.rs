@@ -1,0 +1,491 @@
+//! The macroquad window: key and mouse events in, the viewer's scene drawn out. Everything
+//! it decides is in [`ViewerState`]; this file only translates.
+
+use std::cell::RefCell;
+use std::path::{Path, PathBuf};
+use std::rc::Rc;
+
+use macroquad::prelude::{
+    Camera2D, Color as MqColor, KeyCode, MouseButton, Vec2, draw_circle, draw_line, draw_rectangle,
+    draw_text_ex, draw_triangle, get_char_pressed, is_key_down, is_key_pressed,
+    is_mouse_button_pressed, is_mouse_button_released, mouse_position, mouse_wheel, next_frame,
+    render_target, screen_height, screen_width, set_camera, set_default_camera,
+};
+use macroquad::text::{Font, TextParams, load_ttf_font_from_bytes};
+
+use crate::formats::atomic::write_atomically;
+use crate::render::font::PROGGY_CLEAN_TTF;
+use crate::render::{Anchor, Color, Command, CpuRenderer, Image, Point, Scene, encode_png};
+use crate::world::{Action, CardinalDir, IntercardinalDir, VerticalDir};
+
+use super::state::{Effect, Input, ViewerState};
+
+/// Why the window cannot open, checked before macroquad (which panics without a display).
+pub fn check_display() -> anyhow::Result<()> {
+    let set = |v: &str| std::env::var_os(v).is_some_and(|s| !s.is_empty());
+    if set("DISPLAY") || set("WAYLAND_DISPLAY") {
+        Ok(())
+    } else {
+        anyhow::bail!(
+            "no display to open the viewer window on (neither DISPLAY nor WAYLAND_DISPLAY is \
+             set); use `oprc export REPLAY --out DIR` to draw frames as PNG files instead"
+        )
+    }
+}
+
+fn conf(title: &str, width: u32, height: u32, visible: bool) -> macroquad::conf::Conf {
+    let mut c = macroquad::conf::Conf {
+        miniquad_conf: macroquad::miniquad::conf::Conf {
+            window_title: title.to_string(),
+            window_width: width as i32,
+            window_height: height as i32,
+            window_resizable: visible,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    // A 200×200 map is 40 000 rects of 4 vertices: one draw call holds them all.
+    c.draw_call_vertex_capacity = 400_000;
+    c.draw_call_index_capacity = 600_000;
+    c
+}
+
+/// Draws scene commands with macroquad, keeping the text apart from the shapes where the
+/// order allows, so the shapes go in one batch (a texture switch ends a batch).
+pub struct GlDrawer {
+    font: Font,
+    metrics: fontdue::Font,
+}
+
+fn mq(c: Color) -> MqColor {
+    MqColor::from_rgba(c.r, c.g, c.b, c.a)
+}
+
+fn v(p: Point) -> Vec2 {
+    Vec2::new(p.x, p.y)
+}
+
+impl GlDrawer {
+    pub fn new() -> anyhow::Result<GlDrawer> {
+        let font = load_ttf_font_from_bytes(PROGGY_CLEAN_TTF)
+            .map_err(|e| anyhow::anyhow!("cannot load the viewer font: {e:?}"))?;
+        let metrics = fontdue::Font::from_bytes(PROGGY_CLEAN_TTF, fontdue::FontSettings::default())
+            .map_err(|e| anyhow::anyhow!("cannot load the viewer font: {e}"))?;
+        Ok(GlDrawer { font, metrics })
+    }
+
+    /// Draws `scene` over whatever is there (the caller clears).
+    pub fn draw(&self, scene: &Scene) {
+        // Texts wait until a later shape would cover them.
+        let mut pending: Vec<(&Command, [f32; 4])> = Vec::new();
+        for c in &scene.commands {
+            match c {
+                Command::Text { .. } => pending.push((c, bounds(c))),
+                _ => {
+                    let b = bounds(c);
+                    if pending.iter().any(|(_, t)| overlaps(t, &b)) {
+                        for (t, _) in pending.drain(..) {
+                            self.text(t);
+                        }
+                    }
+                    shape(c);
+                }
+            }
+        }
+        for (t, _) in pending {
+            self.text(t);
+        }
+    }
+
+    fn text(&self, c: &Command) {
+        let Command::Text {
+            text,
+            at,
+            anchor,
+            size,
+            color,
+        } = c
+        else {
+            return;
+        };
+        if *size <= 0.0 {
+            return;
+        }
+        // The same baseline as the CPU renderer.
+        let (ascent, descent) = self
+            .metrics
+            .horizontal_line_metrics(*size)
+            .map_or((size * 0.8, -size * 0.2), |m| (m.ascent, m.descent));
+        let width: f32 = text
+            .chars()
+            .map(|ch| self.metrics.metrics(ch, *size).advance_width)
+            .sum();
+        let (x, top) = match anchor {
+            Anchor::TopLeft => (at.x, at.y),
+            Anchor::Center => (at.x - width / 2.0, at.y - size / 2.0),
+        };
+        let baseline = (top + (size - (ascent - descent)) / 2.0 + ascent).round();
+        draw_text_ex(
+            text,
+            x.round(),
+            baseline,
+            TextParams {
+                font: Some(&self.font),
+                font_size: size.round() as u16,
+                color: mq(*color),
+                ..Default::default()
+            },
+        );
+    }
+}
+
+fn shape(c: &Command) {
+    match c {
+        Command::Rect { rect, color } => draw_rectangle(rect.x, rect.y, rect.w, rect.h, mq(*color)),
+        Command::Triangle { points, color } => {
+            draw_triangle(v(points[0]), v(points[1]), v(points[2]), mq(*color))
+        }
+        Command::Line {
+            from,
+            to,
+            width,
+            color,
+        } => draw_line(from.x, from.y, to.x, to.y, *width, mq(*color)),
+        Command::Circle {
+            center,
+            radius,
+            color,
+        } => draw_circle(center.x, center.y, *radius, mq(*color)),
+        Command::Text { .. } => {}
+    }
+}
+
+/// A box around what a command covers: `[x0, y0, x1, y1]`.
+fn bounds(c: &Command) -> [f32; 4] {
+    match c {
+        Command::Rect { rect, .. } => [rect.x, rect.y, rect.x + rect.w, rect.y + rect.h],
+        Command::Triangle { points, .. } => {
+            let xs = points.map(|p| p.x);
+            let ys = points.map(|p| p.y);
+            [
+                xs.iter().copied().fold(f32::INFINITY, f32::min),
+                ys.iter().copied().fold(f32::INFINITY, f32::min),
+                xs.iter().copied().fold(f32::NEG_INFINITY, f32::max),
+                ys.iter().copied().fold(f32::NEG_INFINITY, f32::max),
+            ]
+        }
+        Command::Line {
+            from, to, width, ..
+        } => [
+            from.x.min(to.x) - width,
+            from.y.min(to.y) - width,
+            from.x.max(to.x) + width,
+            from.y.max(to.y) + width,
+        ],
+        Command::Circle { center, radius, .. } => [
+            center.x - radius,
+            center.y - radius,
+            center.x + radius,
+            center.y + radius,
+        ],
+        Command::Text {
+            text,
+            at,
+            anchor,
+            size,
+            ..
+        } => {
+            let w = text.chars().count() as f32 * size * 0.5 + size;
+            let (x, y) = match anchor {
+                Anchor::TopLeft => (at.x, at.y),
+                Anchor::Center => (at.x - w / 2.0, at.y - size / 2.0),
+            };
+            [x - 2.0, y - 2.0, x + w, y + size + 2.0]
+        }
+    }
+}
+
+fn overlaps(a: &[f32; 4], b: &[f32; 4]) -> bool {
+    a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3]
+}
+
+/// The inputs of this frame, from macroquad's key and mouse state.
+fn inputs(manual: bool, last_mouse: &mut Point) -> Vec<Input> {
+    let mut out = Vec::new();
+    let shift = is_key_down(KeyCode::LeftShift) || is_key_down(KeyCode::RightShift);
+    let key = |k| is_key_pressed(k);
+    if key(KeyCode::Space) {
+        out.push(Input::TogglePlay);
+    }
+    if key(KeyCode::Right) {
+        out.push(if shift {
+            Input::NextEvent
+        } else {
+            Input::StepForward
+        });
+    }
+    if key(KeyCode::Left) {
+        out.push(if shift {
+            Input::PreviousEvent
+        } else {
+            Input::StepBack
+        });
+    }
+    if key(KeyCode::Home) {
+        out.push(Input::Home);
+    }
+    if key(KeyCode::End) {
+        out.push(Input::End);
+    }
+    if key(KeyCode::N) {
+        out.push(Input::NextDecision);
+    }
+    if key(KeyCode::Tab) {
+        out.push(Input::CycleDrone);
+    }
+    if key(KeyCode::Escape) {
+        out.push(Input::Quit);
+    }
+    if key(KeyCode::KpAdd) {
+        out.push(Input::Faster);
+    }
+    if key(KeyCode::KpSubtract) {
+        out.push(Input::Slower);
+    }
+    use Action::*;
+    let dirs = [
+        (KeyCode::Kp7, MoveIntercardinal(IntercardinalDir::NW)),
+        (KeyCode::Kp8, MoveCardinal(CardinalDir::North)),
+        (KeyCode::Kp9, MoveIntercardinal(IntercardinalDir::NE)),
+        (KeyCode::Kp4, MoveCardinal(CardinalDir::West)),
+        (KeyCode::Kp5, Hover),
+        (KeyCode::Kp6, MoveCardinal(CardinalDir::East)),
+        (KeyCode::Kp1, MoveIntercardinal(IntercardinalDir::SW)),
+        (KeyCode::Kp2, MoveCardinal(CardinalDir::South)),
+        (KeyCode::Kp3, MoveIntercardinal(IntercardinalDir::SE)),
+        (KeyCode::PageUp, MoveVertical(VerticalDir::Ascend)),
+        (KeyCode::PageDown, MoveVertical(VerticalDir::Descend)),
+    ];
+    if manual {
+        for (k, a) in dirs {
+            if key(k) {
+                out.push(Input::Command(a));
+            }
+        }
+    }
+    // Letters as typed characters, so the keyboard layout and Shift are respected.
+    while let Some(ch) = get_char_pressed() {
+        let letter = match (manual, ch) {
+            (true, 'q') => Some(Input::Command(MoveIntercardinal(IntercardinalDir::NW))),
+            (true, 'w') => Some(Input::Command(MoveCardinal(CardinalDir::North))),
+            (true, 'e') => Some(Input::Command(MoveIntercardinal(IntercardinalDir::NE))),
+            (true, 'a') => Some(Input::Command(MoveCardinal(CardinalDir::West))),
+            (true, 's') => Some(Input::Command(Hover)),
+            (true, 'd') => Some(Input::Command(MoveCardinal(CardinalDir::East))),
+            (true, 'z') => Some(Input::Command(MoveIntercardinal(IntercardinalDir::SW))),
+            (true, 'x') => Some(Input::Command(MoveCardinal(CardinalDir::South))),
+            (true, 'c') => Some(Input::Command(MoveIntercardinal(IntercardinalDir::SE))),
+            (true, 'r') => Some(Input::Command(MoveVertical(VerticalDir::Ascend))),
+            (true, 'v') => Some(Input::Command(MoveVertical(VerticalDir::Descend))),
+            (true, '0') => Some(Input::Fit),
+            (true, 'p') => Some(Input::SaveFrame),
+            (false, 'q') => Some(Input::Quit),
+            (false, 'f') => Some(Input::Fit),
+            (false, 's') => Some(Input::SaveFrame),
+            (false, 'c') => Some(Input::ToggleCoverage),
+            (_, 'C') => Some(Input::ToggleCoverage),
+            (_, '+') | (_, '=') => Some(Input::Faster),
+            (_, '-') => Some(Input::Slower),
+            (_, 'h') | (_, '?') => Some(Input::ToggleHelp),
+            (_, 'a') => Some(Input::ToggleAnnotations),
+            (_, 'w') => Some(Input::SaveReplay),
+            (_, 'W') => Some(Input::SaveReplay),
+            _ => None,
+        };
+        out.extend(letter);
+    }
+    let (mx, my) = mouse_position();
+    let m = Point::new(mx, my);
+    if is_mouse_button_pressed(MouseButton::Left) {
+        out.push(Input::MouseDown(m));
+    }
+    if m != *last_mouse {
+        out.push(Input::MouseMove(m));
+        *last_mouse = m;
+    }
+    if is_mouse_button_released(MouseButton::Left) {
+        out.push(Input::MouseUp(m));
+    }
+    let (_, wheel) = mouse_wheel();
+    if wheel != 0.0 {
+        let factor = if wheel > 0.0 { 1.25 } else { 0.8 };
+        out.push(Input::Zoom { factor, at: m });
+    }
+    out
+}
+
+/// Where `s` and `w` save: the first name not taken in the current folder.
+fn free_name(stem: &str, ext: &str) -> PathBuf {
+    (1..)
+        .map(|i| PathBuf::from(format!("{stem}-{i:03}.{ext}")))
+        .find(|p| !p.exists())
+        .expect("some name is free")
+}
+
+fn save_frame(state: &mut ViewerState, path: &Path) -> anyhow::Result<()> {
+    let scene = state.scene();
+    let image = CpuRenderer::new().render(&scene);
+    write_atomically(path, &encode_png(&image))?;
+    Ok(())
+}
+
+/// Opens the window on `state` until the user quits. Returns an error only when the window
+/// cannot open.
+pub fn run(state: ViewerState, title: &str) -> anyhow::Result<()> {
+    check_display()?;
+    let (w, h) = (state.layout.width, state.layout.height);
+    let error: Rc<RefCell<Option<anyhow::Error>>> = Rc::new(RefCell::new(None));
+    let failed = Rc::clone(&error);
+    macroquad::Window::from_config(conf(title, w, h, true), async move {
+        if let Err(e) = main_loop(state).await {
+            *failed.borrow_mut() = Some(e);
+        }
+    });
+    match error.borrow_mut().take() {
+        Some(e) => Err(e),
+        None => Ok(()),
+    }
+}
+
+async fn main_loop(mut state: ViewerState) -> anyhow::Result<()> {
+    let drawer = GlDrawer::new()?;
+    let mut last_mouse = Point::new(-1.0, -1.0);
+    let timing = std::env::var_os("OPRC_FRAME_TIMES").is_some();
+    let mut times: Vec<f64> = Vec::new();
+    loop {
+        let clock = std::time::Instant::now();
+        let (sw, sh) = (screen_width() as u32, screen_height() as u32);
+        let mut inputs = inputs(state.session.is_manual(), &mut last_mouse);
+        if (sw, sh) != (state.layout.width, state.layout.height) {
+            inputs.insert(
+                0,
+                Input::Resize {
+                    width: sw,
+                    height: sh,
+                },
+            );
+        }
+        let dt = macroquad::time::get_frame_time() as f64;
+        for effect in state.update(&inputs, dt.min(0.25)) {
+            match effect {
+                Effect::Quit => return Ok(()),
+                Effect::SaveFrame => {
+                    let path = free_name("oprc-frame", "png");
+                    match save_frame(&mut state, &path) {
+                        Ok(()) => state.say(format!("saved {}", path.display())),
+                        Err(e) => state.say(format!("cannot save {}: {e}", path.display())),
+                    }
+                }
+                Effect::SaveReplay => {
+                    let path = free_name("oprc-session", "json");
+                    let saved = state
+                        .session
+                        .record()
+                        .map(|r| crate::formats::replay::write(&path, &r));
+                    match saved {
+                        Some(Ok(())) => state.say(format!("saved {}", path.display())),
+                        Some(Err(e)) => state.say(format!("cannot save {}: {e}", path.display())),
+                        None => state.say("nothing to save"),
+                    }
+                }
+            }
+        }
+        let scene = state.scene();
+        macroquad::prelude::clear_background(mq(scene.background));
+        drawer.draw(&scene);
+        if timing {
+            // The frame's own work; next_frame then waits for the swap.
+            unsafe { macroquad::window::get_internal_gl() }.flush();
+            times.push(clock.elapsed().as_secs_f64() * 1e3);
+            if times.len() == 120 {
+                times.sort_by(f64::total_cmp);
+                eprintln!(
+                    "oprc: frame time median {:.2} ms, 90th percentile {:.2} ms ({} commands)",
+                    times[60],
+                    times[108],
+                    scene.commands.len()
+                );
+                times.clear();
+            }
+        }
+        next_frame().await;
+    }
+}
+
+/// Draws scenes offscreen with macroquad and reads them back: `oprc export --renderer gl`.
+/// `make(i)` gives the i-th scene (or `None` when done); `done(i, image)` takes its pixels.
+pub fn render_offscreen(
+    width: u32,
+    height: u32,
+    mut make: impl FnMut(usize) -> Option<Scene> + 'static,
+    mut done: impl FnMut(usize, Image) -> anyhow::Result<()> + 'static,
+) -> anyhow::Result<()> {
+    check_display()?;
+    let error: Rc<RefCell<Option<anyhow::Error>>> = Rc::new(RefCell::new(None));
+    let failed = Rc::clone(&error);
+    macroquad::Window::from_config(conf("oprc export", width, height, false), async move {
+        let result: anyhow::Result<()> = async {
+            let drawer = GlDrawer::new()?;
+            let target = render_target(width, height);
+            let mut camera = Camera2D::from_display_rect(macroquad::math::Rect::new(
+                0.0,
+                0.0,
+                width as f32,
+                height as f32,
+            ));
+            camera.render_target = Some(target.clone());
+            let mut i = 0;
+            while let Some(scene) = make(i) {
+                set_camera(&camera);
+                macroquad::prelude::clear_background(mq(scene.background));
+                drawer.draw(&scene);
+                // The batched draws reach the render target only when flushed.
+                unsafe { macroquad::window::get_internal_gl() }.flush();
+                let data = target.texture.get_texture_data();
+                set_default_camera();
+                done(i, top_down(width, height, data.bytes))?;
+                i += 1;
+                if i % 16 == 0 {
+                    // Let the window system breathe on long exports.
+                    next_frame().await;
+                }
+            }
+            Ok(())
+        }
+        .await;
+        if let Err(e) = result {
+            *failed.borrow_mut() = Some(e);
+        }
+    });
+    match error.borrow_mut().take() {
+        Some(e) => Err(e),
+        None => Ok(()),
+    }
+}
+
+/// GL reads rows bottom-up; images go top-down. The camera above draws y down, so the rows
+/// read back start at the image's top already only if the target is flipped; we check which
+/// by the test pixels and flip here.
+fn top_down(width: u32, height: u32, mut rgba: Vec<u8>) -> Image {
+    let row = 4 * width as usize;
+    let h = height as usize;
+    for y in 0..h / 2 {
+        let (a, b) = rgba.split_at_mut((h - 1 - y) * row);
+        a[y * row..(y + 1) * row].swap_with_slice(&mut b[..row]);
+    }
+    Image {
+        width,
+        height,
+        rgba,
+    }
+}
