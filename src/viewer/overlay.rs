@@ -160,18 +160,18 @@ fn status(state: &mut ViewerState, scene: &mut Scene) {
                     },
                 };
                 format!(
-                    "drone {id} at ({}, {}) {:?}: {action}",
+                    "{id} at ({}, {}) {:?}: {action}",
                     p.ground.0, p.ground.1, p.altitude
                 )
             }
-            None => format!("drone {id}: failed"),
+            None => format!("{id}: failed"),
         };
         text(scene, &what, Point::new(x, y), TEXT);
         x += width_of(&what) + SIZE;
     }
     let waiting = state.session.waiting_for_command();
     if !waiting.is_empty() && state.time() == state.session.end() {
-        let ids: Vec<String> = waiting.iter().map(|d| d.to_string()).collect();
+        let ids: Vec<String> = waiting.iter().map(|d| d.0.to_string()).collect();
         let s = format!("waiting for a command: {}", ids.join(" "));
         text(scene, &s, Point::new(x, y), WAITING);
         // Mark each waiting drone with a green outline on the knowledge map.

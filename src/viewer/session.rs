@@ -64,15 +64,15 @@ pub enum CommandError {
     Over,
     #[error("no drone is selected (click one or press Tab)")]
     NoDrone,
-    #[error("drone {0} has failed")]
+    #[error("{0} has failed")]
     Failed(Drone),
-    #[error("drone {0} is busy with {1}")]
+    #[error("{0} is busy with {1}")]
     Busy(Drone, Action),
-    #[error("drone {0} is already High")]
+    #[error("{0} is already High")]
     AlreadyHigh(Drone),
-    #[error("drone {0} is already Low")]
+    #[error("{0} is already Low")]
     AlreadyLow(Drone),
-    #[error("drone {0} cannot move {1}: it would leave the map")]
+    #[error("{0} cannot move {1}: it would leave the map")]
     OffMap(Drone, Action),
     #[error("go back to the newest step (End) to command the drones")]
     NotNow,
@@ -275,20 +275,15 @@ impl Session {
         self.end()
     }
 
-    /// Advances a live scenario past its next decision (or to its end). Returns the time
-    /// reached.
+    /// Advances a live policy's scenario through the next decision to the next time a drone
+    /// waits for a command (or the end). Returns the time reached.
     pub fn extend_past_next_decision(&mut self) -> Time {
-        if let Source::Live(l) = &mut self.source {
-            let before = l.scenario.history().len();
-            while l.scenario.history().len() == before && !l.scenario.is_over() {
-                let now = l.scenario.time();
-                if l.manual.is_some() {
-                    break;
-                }
+        if let Source::Live(l) = &mut self.source
+            && l.manual.is_none()
+        {
+            l.scenario.advance();
+            while !l.scenario.world().any_waiting() && !l.scenario.is_over() {
                 l.scenario.advance();
-                if l.scenario.time() == now {
-                    break;
-                }
             }
         }
         self.end()
