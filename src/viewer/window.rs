@@ -473,10 +473,13 @@ pub fn render_offscreen(
     }
 }
 
-/// GL reads rows bottom-up; images go top-down. The camera above draws y down, so the rows
-/// read back start at the image's top already only if the target is flipped; we check which
-/// by the test pixels and flip here.
+/// GL reads rows bottom-up; images go top-down (the window tests check the orientation by
+/// pixel). Alpha is set opaque: blending translucent shapes into the target also blends its
+/// alpha channel, which a picture on an opaque background must not show.
 fn top_down(width: u32, height: u32, mut rgba: Vec<u8>) -> Image {
+    for p in rgba.chunks_exact_mut(4) {
+        p[3] = 255;
+    }
     let row = 4 * width as usize;
     let h = height as usize;
     for y in 0..h / 2 {
