@@ -2,6 +2,7 @@
 //! it decides is in [`ViewerState`]; this file only translates.
 
 use std::cell::RefCell;
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
 
@@ -34,7 +35,7 @@ pub fn check_display() -> anyhow::Result<()> {
 }
 
 fn conf(title: &str, width: u32, height: u32, visible: bool) -> macroquad::conf::Conf {
-    let mut c = macroquad::conf::Conf {
+    macroquad::conf::Conf {
         miniquad_conf: macroquad::miniquad::conf::Conf {
             window_title: title.to_string(),
             window_width: width as i32,
@@ -42,12 +43,10 @@ fn conf(title: &str, width: u32, height: u32, visible: bool) -> macroquad::conf:
             window_resizable: visible,
             ..Default::default()
         },
+        // macroquad's default batch size: each batch preallocates its full capacity, so
+        // larger ones cost memory for every texture switch.
         ..Default::default()
-    };
-    // A 200×200 map is 40 000 rects of 4 vertices: one draw call holds them all.
-    c.draw_call_vertex_capacity = 400_000;
-    c.draw_call_index_capacity = 600_000;
-    c
+    }
 }
 
 /// Draws scene commands with macroquad, keeping the text apart from the shapes where the
@@ -56,6 +55,9 @@ pub struct GlDrawer {
     font: Font,
     metrics: fontdue::Font,
 }
+
+/// Side of the squares pending texts are bucketed by, in pixels.
+const BUCKET: f32 = 64.0;
 
 fn mq(c: Color) -> MqColor {
     MqColor::from_rgba(c.r, c.g, c.b, c.a)
@@ -76,23 +78,46 @@ impl GlDrawer {
 
     /// Draws `scene` over whatever is there (the caller clears).
     pub fn draw(&self, scene: &Scene) {
-        // Texts wait until a later shape would cover them.
-        let mut pending: Vec<(&Command, [f32; 4])> = Vec::new();
+        // Texts wait until a later shape would cover one of them; then all pending texts
+        // are drawn (one batch). Pending texts are bucketed by area so the overlap check
+        // stays cheap with thousands of `?` marks.
+        let mut pending: Vec<&Command> = Vec::new();
+        let mut buckets: HashMap<(i32, i32), Vec<[f32; 4]>> = HashMap::new();
+        let cells = |b: &[f32; 4]| {
+            let (x0, y0) = (
+                (b[0] / BUCKET).floor() as i32,
+                (b[1] / BUCKET).floor() as i32,
+            );
+            let (x1, y1) = (
+                (b[2] / BUCKET).floor() as i32,
+                (b[3] / BUCKET).floor() as i32,
+            );
+            (x0..=x1).flat_map(move |x| (y0..=y1).map(move |y| (x, y)))
+        };
         for c in &scene.commands {
-            match c {
-                Command::Text { .. } => pending.push((c, bounds(c))),
-                _ => {
-                    let b = bounds(c);
-                    if pending.iter().any(|(_, t)| overlaps(t, &b)) {
-                        for (t, _) in pending.drain(..) {
-                            self.text(t);
-                        }
-                    }
-                    shape(c);
+            let b = bounds(c);
+            if let Command::Text { .. } = c {
+                pending.push(c);
+                for k in cells(&b) {
+                    buckets.entry(k).or_default().push(b);
                 }
+                continue;
             }
+            let covered = !pending.is_empty()
+                && cells(&b).any(|k| {
+                    buckets
+                        .get(&k)
+                        .is_some_and(|v| v.iter().any(|t| overlaps(t, &b)))
+                });
+            if covered {
+                for t in pending.drain(..) {
+                    self.text(t);
+                }
+                buckets.clear();
+            }
+            shape(c);
         }
-        for (t, _) in pending {
+        for t in pending {
             self.text(t);
         }
     }
