@@ -290,7 +290,7 @@ pub fn help_lines(manual: bool) -> Vec<&'static str> {
         "Home/End   first / last step",
         "+ / -      speed (1/4 to 1024 steps per second)",
         "bar        click or drag the timeline bar to scrub",
-        "wheel/drag zoom / pan",
+        "wheel, drag zoom / pan",
         "Tab, click select a drone (trail and action shown)",
         "c          coverage over time (lower bound in red)",
         "a          policy annotations (none yet)",

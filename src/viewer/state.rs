@@ -886,3 +886,43 @@ mod tests {
         assert_eq!(series.last(), Some(&(34, 1.0)));
     }
 }
+
+#[cfg(test)]
+mod timing {
+    use super::*;
+    use crate::formats::replay;
+
+    /// Prints the median time of `ViewerState::seek` to random times in a replay named by
+    /// `OPRC_SEEK_REPLAY` (e.g. a 100 000-step `oprc run --replay`).
+    #[test]
+    #[ignore = "timing; run in release with OPRC_SEEK_REPLAY=FILE"]
+    fn seek_time() {
+        let Some(path) = std::env::var_os("OPRC_SEEK_REPLAY") else {
+            return;
+        };
+        let r = replay::read(std::path::Path::new(&path)).unwrap();
+        let mut s = ViewerState::new(Session::from_replay(&r).unwrap(), 1280, 720);
+        let end = s.session.end();
+        let mut x: u64 = 12345;
+        let mut times = Vec::new();
+        for _ in 0..200 {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let t = (x >> 33) % (end + 1);
+            let clock = std::time::Instant::now();
+            s.seek(t);
+            times.push(clock.elapsed().as_secs_f64() * 1e3);
+        }
+        times.sort_by(f64::total_cmp);
+        let clock = std::time::Instant::now();
+        let scene = s.scene();
+        let scene_ms = clock.elapsed().as_secs_f64() * 1e3;
+        println!(
+            "seek in {end} steps: median {:.3} ms, max {:.3} ms; scene {scene_ms:.2} ms ({} commands)",
+            times[100],
+            times[199],
+            scene.commands.len()
+        );
+    }
+}
