@@ -105,7 +105,8 @@ fn named_maps_match_the_oprc_env_examples() {
     }
 }
 
-/// The command line gives the same figure, and `oprc` alone runs the built-in demo.
+/// The command line gives the same figure, and `oprc` alone runs the built-in terminal demo
+/// in the headless build (with the viewer it opens the window; see tests/window.rs).
 #[test]
 fn the_command_line_reproduces_a_figure_and_runs_the_demo() {
     let oprc = env!("CARGO_BIN_EXE_oprc");
@@ -123,6 +124,9 @@ fn the_command_line_reproduces_a_figure_and_runs_the_demo() {
     assert_eq!(line["completed"], true);
     assert_eq!(line["decisions"], 3);
 
+    if cfg!(feature = "viewer") {
+        return;
+    }
     let demo = Command::new(oprc).output().unwrap();
     assert!(demo.status.success());
     let text = String::from_utf8(demo.stdout).unwrap();

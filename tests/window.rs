@@ -74,6 +74,10 @@ fn px(image: &Image, p: Point) -> [u8; 3] {
 #[test]
 #[ignore = "needs a display"]
 fn gl_frames_have_the_cpu_frames_colours_at_cell_centres_and_on_the_drone() {
+    if !cfg!(feature = "viewer") {
+        // The headless build has no GL renderer (its refusal is a bad-input case).
+        return;
+    }
     let dir = tempfile::tempdir().unwrap();
     let (gl, [truth, known]) = export(dir.path(), "gl");
     let (cpu, _) = export(dir.path(), "cpu");
