@@ -220,12 +220,14 @@ fn bounds(c: &Command) -> [f32; 4] {
             size,
             ..
         } => {
-            let w = text.chars().count() as f32 * size * 0.5 + size;
+            // The line box: ProggyClean's glyphs stay inside their advance, so a `?` mark
+            // does not reach into the next cell and later cells do not force a flush.
+            let w = text.chars().count() as f32 * size * 0.5;
             let (x, y) = match anchor {
                 Anchor::TopLeft => (at.x, at.y),
                 Anchor::Center => (at.x - w / 2.0, at.y - size / 2.0),
             };
-            [x - 2.0, y - 2.0, x + w, y + size + 2.0]
+            [x, y, x + w, y + size]
         }
     }
 }
