@@ -75,7 +75,7 @@ pub(super) fn parse_probability(text: &str) -> Result<f64, String> {
     }
 }
 
-fn parse_failure(text: &str) -> Result<Failure, String> {
+pub(super) fn parse_failure(text: &str) -> Result<Failure, String> {
     let parsed = text
         .split_once('@')
         .and_then(|(id, t)| Some((id.parse::<u32>().ok()?, t.parse::<Time>().ok()?)));
