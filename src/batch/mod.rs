@@ -181,7 +181,10 @@ fn evaluate_with(
     line.decisions = outcome.decisions;
     line.rejected = outcome.rejected;
     line.failures = outcome.failures.len();
-    line.error = stalled;
+    line.error = match &outcome.error {
+        Some(error) => Some(format!("{error} (stopped at t = {})", outcome.time)),
+        None => stalled,
+    };
     let replay = settings.record.then(|| {
         // A stalled scenario stopped before its time limit; recording the time it stopped
         // at as the limit keeps the replay true to what ran (`oprc verify` accepts it).

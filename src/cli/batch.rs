@@ -33,6 +33,10 @@ pub struct BatchArgs {
     /// Policy name (see `oprc policies`).
     #[arg(long, short)]
     policy: String,
+    /// Seconds an external policy (`cmd:PROGRAM ARGS…`) has to answer one decision
+    /// (default 5).
+    #[arg(long, value_name = "SECONDS")]
+    policy_timeout: Option<f64>,
     /// A policy parameter; the value is JSON when it parses as JSON, else a string.
     #[arg(long = "param", value_name = "KEY=VALUE", value_parser = parse_param_arg)]
     params: Vec<(String, serde_json::Value)>,
@@ -206,6 +210,7 @@ pub fn run(args: BatchArgs) -> anyhow::Result<i32> {
 
     let mut spec = PolicySpec::named(&args.policy);
     spec.params.extend(args.params.iter().cloned());
+    super::run::external_timeout(&mut spec, args.policy_timeout)?;
     let settings = Settings {
         policy: spec,
         drones: args.drones,

@@ -11,7 +11,7 @@ use crate::bound::lower_bound;
 use crate::formats::env_file;
 use crate::formats::replay::{self, Replay};
 use crate::formats::result_line::ResultLine;
-use crate::policy::{PolicyContext, PolicySpec, build, parse_param};
+use crate::policy::{PolicyContext, PolicySpec, build, external, parse_param};
 use crate::world::{
     DEFAULT_TIME_LIMIT, Drone, Failure, MAX_DRONES, MAX_TIME_LIMIT, Position, Scenario,
     ScenarioConfig, ScenarioError, Stepping, Time,
@@ -24,6 +24,10 @@ pub struct RunArgs {
     /// Policy name (see `oprc policies`); default `random`, or `script` with --script.
     #[arg(long, short)]
     policy: Option<String>,
+    /// Seconds an external policy (`cmd:PROGRAM ARGS…`) has to answer one decision
+    /// (default 5).
+    #[arg(long, value_name = "SECONDS")]
+    policy_timeout: Option<f64>,
     /// A policy parameter; the value is JSON when it parses as JSON, else a string.
     #[arg(long = "param", value_name = "KEY=VALUE", value_parser = parse_param_arg)]
     params: Vec<(String, serde_json::Value)>,
@@ -94,6 +98,20 @@ pub(super) fn parse_position(text: &str) -> Result<Position, String> {
         .ok_or_else(|| "expected X,Y, e.g. 0,0".to_string())
 }
 
+/// Puts `--policy-timeout` into an external policy's parameters (where a replay records it).
+pub(super) fn external_timeout(spec: &mut PolicySpec, timeout: Option<f64>) -> anyhow::Result<()> {
+    if let Some(seconds) = timeout {
+        if !spec.name.starts_with(external::PREFIX) {
+            bail!(
+                "--policy-timeout is for external policies (--policy \"cmd:PROGRAM ARGS\"), not '{}'",
+                spec.name
+            );
+        }
+        spec.params.insert("timeout".into(), seconds.into());
+    }
+    Ok(())
+}
+
 impl RunArgs {
     fn policy_spec(&self) -> anyhow::Result<PolicySpec> {
         let scripted = self.script.is_some() || self.script_file.is_some();
@@ -107,6 +125,7 @@ impl RunArgs {
         };
         let mut spec = PolicySpec::named(&name);
         spec.params.extend(self.params.iter().cloned());
+        external_timeout(&mut spec, self.policy_timeout)?;
         if let Some(script) = &self.script {
             spec.params.insert("script".into(), script.clone().into());
         }
@@ -152,6 +171,9 @@ pub fn run(args: RunArgs) -> anyhow::Result<i32> {
     let clock = Instant::now();
     let (outcome, _) = scenario.run();
     let wall_ms = clock.elapsed().as_secs_f64() * 1e3;
+    if let Some(error) = &outcome.error {
+        bail!("{error} (the scenario stopped at t = {})", outcome.time);
+    }
 
     if let Some(path) = &args.replay {
         let recorded = Replay::record(&env, &config, spec.clone(), &outcome);

@@ -4,6 +4,7 @@
 //! name and parameters for every command.
 
 mod crew;
+pub mod external;
 mod high_cover;
 mod hsfp;
 mod lsp;
@@ -20,6 +21,7 @@ mod tour_follower;
 
 use crate::world::{NextActions, Time, WorldView};
 
+pub use external::ExternalPolicy;
 pub use high_cover::CoverAltitude;
 pub use hsfp::HighSweepFirstPolicy;
 pub use lsp::LowSweepPolicy;
@@ -55,6 +57,13 @@ pub trait Policy {
     fn acts_when_drones_wait(&self) -> bool {
         true
     }
+
+    /// Why the policy cannot go on (an external program crashed, hung or wrote garbage), or
+    /// `None` (the default). The engine asks after every decision and, when there is a
+    /// reason, ends the scenario with it in [`crate::world::Outcome::error`].
+    fn error(&self) -> Option<String> {
+        None
+    }
 }
 
 /// A policy that carries what it learned from one scenario into the next (thesis section 2.3).
@@ -74,6 +83,9 @@ impl<P: Policy + ?Sized> Policy for Box<P> {
     fn acts_when_drones_wait(&self) -> bool {
         (**self).acts_when_drones_wait()
     }
+    fn error(&self) -> Option<String> {
+        (**self).error()
+    }
 }
 
 impl<P: Policy + ?Sized> Policy for &mut P {
@@ -85,5 +97,8 @@ impl<P: Policy + ?Sized> Policy for &mut P {
     }
     fn acts_when_drones_wait(&self) -> bool {
         (**self).acts_when_drones_wait()
+    }
+    fn error(&self) -> Option<String> {
+        (**self).error()
     }
 }

@@ -63,6 +63,13 @@ impl<'a> Params<'a> {
             .transpose()
     }
 
+    pub(crate) fn f64(&self, name: &str) -> Result<Option<f64>, PolicyError> {
+        self.values
+            .get(name)
+            .map(|v| v.as_f64().ok_or_else(|| self.bad(name, "a number")))
+            .transpose()
+    }
+
     pub(crate) fn bool(&self, name: &str) -> Result<Option<bool>, PolicyError> {
         self.values
             .get(name)

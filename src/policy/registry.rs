@@ -1,13 +1,16 @@
 //! Builds a policy from a name and parameters; every command goes through here.
 
+use std::time::Duration;
+
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use crate::world::rng::{Stream, seeded};
 
+use super::external;
 use super::params::{ParamDoc, Params, PolicyParams};
 use super::{
-    CoverAltitude, HighSweepFirstPolicy, LowSweepPolicy, MultiRobotForestCoverage,
+    CoverAltitude, ExternalPolicy, HighSweepFirstPolicy, LowSweepPolicy, MultiRobotForestCoverage,
     MultiRobotSpanningTreeCoverage, OnlineParams, OnlinePolicy, PersistentPolicy, RandomPolicy,
     ScriptError, ScriptPolicy, SpanningTreeCoverage,
 };
@@ -60,6 +63,8 @@ pub enum PolicyError {
     MissingScript,
     #[error("policy 'script': {0}")]
     Script(#[from] ScriptError),
+    #[error("external policy '{command}': {why}")]
+    External { command: String, why: String },
 }
 
 type Builder = fn(&Params<'_>, &PolicyContext) -> Result<Box<dyn PersistentPolicy>, PolicyError>;
@@ -292,6 +297,9 @@ pub fn build(
     spec: &PolicySpec,
     ctx: &PolicyContext,
 ) -> Result<Box<dyn PersistentPolicy>, PolicyError> {
+    if let Some(command) = spec.name.strip_prefix(external::PREFIX) {
+        return build_external(command, spec);
+    }
     let entry = ENTRIES
         .iter()
         .find(|e| e.name == spec.name)
@@ -305,4 +313,32 @@ pub fn build(
         })?;
     let params = Params::new(entry.name, entry.params, &spec.params)?;
     (entry.build)(&params, ctx)
+}
+
+/// The parameter of external policies (`cmd:PROGRAM ARGS…`).
+pub const EXTERNAL_TIMEOUT: ParamDoc = ParamDoc {
+    name: "timeout",
+    default: "5",
+    doc: "seconds the program has to answer one decision (--policy-timeout)",
+};
+
+/// Starts the program an external policy names (SPEC section 12).
+fn build_external(
+    command: &str,
+    spec: &PolicySpec,
+) -> Result<Box<dyn PersistentPolicy>, PolicyError> {
+    let params = Params::new("cmd", &[EXTERNAL_TIMEOUT], &spec.params)?;
+    let timeout = match params.f64("timeout")? {
+        None => external::DEFAULT_TIMEOUT,
+        Some(s) if s > 0.0 && s <= 1e6 => Duration::from_secs_f64(s),
+        Some(s) => {
+            return Err(PolicyError::BadParam {
+                policy: "cmd".to_string(),
+                param: "timeout".to_string(),
+                expected: "a number of seconds above 0 and at most 1000000".to_string(),
+                got: s.to_string(),
+            });
+        }
+    };
+    Ok(Box::new(ExternalPolicy::start(command, timeout)?))
 }

@@ -98,7 +98,8 @@ pub enum ScenarioError {
 pub struct Outcome {
     /// Every cell was FullyObserved before the time limit.
     pub completed: bool,
-    /// The coverage time when completed, else the time limit.
+    /// The coverage time when completed, else the time it stopped: the time limit, or just
+    /// after the step at which the policy failed.
     pub time: Time,
     /// Commands that started an action.
     pub decisions: u64,
@@ -106,6 +107,9 @@ pub struct Outcome {
     pub rejected: u64,
     pub history: MoveHistory,
     pub failures: Vec<Failure>,
+    /// Why the policy could not go on ([`Policy::error`]): the scenario stopped there,
+    /// incomplete.
+    pub error: Option<String>,
 }
 
 /// A running scenario at one time, without its policy and history: enough to go on from there
@@ -121,6 +125,7 @@ pub struct Snapshot {
     stepping: Stepping,
     decisions: u64,
     rejected: u64,
+    error: Option<String>,
 }
 
 impl Snapshot {
@@ -144,6 +149,8 @@ pub struct Scenario<P> {
     stepping: Stepping,
     decisions: u64,
     rejected: u64,
+    /// Set when the policy reported that it cannot go on; the scenario is then over.
+    error: Option<String>,
 }
 
 impl<P: Policy> Scenario<P> {
@@ -192,6 +199,7 @@ impl<P: Policy> Scenario<P> {
             stepping: config.stepping,
             decisions: 0,
             rejected: 0,
+            error: None,
         })
     }
 
@@ -230,6 +238,7 @@ impl<P: Policy> Scenario<P> {
             stepping: self.stepping,
             decisions: self.decisions,
             rejected: self.rejected,
+            error: self.error.clone(),
         }
     }
 
@@ -249,12 +258,18 @@ impl<P: Policy> Scenario<P> {
             stepping: snapshot.stepping,
             decisions: snapshot.decisions,
             rejected: snapshot.rejected,
+            error: snapshot.error,
         }
     }
 
-    /// Complete, or out of time.
+    /// Complete, out of time, or stopped by the policy's error.
     pub fn is_over(&self) -> bool {
-        self.world.is_complete() || self.time >= self.time_limit
+        self.world.is_complete() || self.time >= self.time_limit || self.error.is_some()
+    }
+
+    /// Why the policy could not go on, once it said so.
+    pub fn error(&self) -> Option<&str> {
+        self.error.as_deref()
     }
 
     /// Runs one visited time step, then skips the steps in which nothing can change.
@@ -289,7 +304,9 @@ impl<P: Policy> Scenario<P> {
             }
         };
         let actions = if ask {
-            self.policy.next_move(&self.world.view(t))
+            let actions = self.policy.next_move(&self.world.view(t));
+            self.error = self.policy.error();
+            actions
         } else {
             NextActions::new()
         };
@@ -350,6 +367,7 @@ impl<P: Policy> Scenario<P> {
             rejected: self.rejected,
             history: self.history,
             failures: self.failures,
+            error: self.error,
         };
         (outcome, self.policy)
     }
