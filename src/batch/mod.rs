@@ -87,20 +87,43 @@ pub fn evaluate(env: &BatchEnv, seed: u64, settings: &Settings) -> Evaluation {
     evaluate_with(env, seed, settings, &mut policy, false)
 }
 
+/// Scenarios in the moving average of a persistent batch's learning curve.
+pub const CURVE_WINDOW: usize = 10;
+
 /// Runs one persistent sequence (thesis section 2.3): the environments in the order given,
-/// the policy for each being the `cleanup` of the one before. A scenario that cannot start
-/// leaves the policy as it was; after a panic the policy's state is unknown, so the next
-/// scenario gets a newly built one. `each` receives every scenario's evaluation as it ends.
+/// the policy for each being the `cleanup` of the one before, starting from `initial` (say a
+/// learned state) or a newly built one. A scenario that cannot start leaves the policy as it
+/// was; after a panic the policy's state is unknown, so the next scenario gets a newly built
+/// one. `each` receives every scenario's evaluation as it ends, with the learning curve
+/// (`ratio`, `moving_average`) filled in. Returns the policy after the last scenario.
 pub fn evaluate_sequence(
     envs: &[BatchEnv],
     seed: u64,
     settings: &Settings,
+    initial: Option<Box<dyn PersistentPolicy>>,
     mut each: impl FnMut(Evaluation),
-) {
-    let mut policy = None;
+) -> Option<Box<dyn PersistentPolicy>> {
+    let mut policy = initial;
+    let mut recent: std::collections::VecDeque<f64> = std::collections::VecDeque::new();
     for env in envs {
-        each(evaluate_with(env, seed, settings, &mut policy, true));
+        let mut evaluation = evaluate_with(env, seed, settings, &mut policy, true);
+        let line = &mut evaluation.line;
+        if let (true, Some(bound)) = (line.completed, line.lower_bound.filter(|&b| b > 0)) {
+            let ratio = line.time as f64 / bound as f64;
+            if recent.len() == CURVE_WINDOW {
+                recent.pop_front();
+            }
+            recent.push_back(ratio);
+            line.ratio = Some(round6(ratio));
+            line.moving_average = Some(round6(recent.iter().sum::<f64>() / recent.len() as f64));
+        }
+        each(evaluation);
     }
+    policy
+}
+
+fn round6(x: f64) -> f64 {
+    (x * 1e6).round() / 1e6
 }
 
 /// Runs one scenario with the policy in `carried` (cleaned up for this scenario when

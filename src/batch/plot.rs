@@ -84,3 +84,59 @@ pub fn ratio_box_plot(groups: &[GroupSummary]) -> Result<String, String> {
     }
     Ok(svg)
 }
+
+/// The learning curve of a persistent batch as SVG: per seed, coverage time / lower bound of
+/// each scenario (dots) and its moving average (a line), against the scenario's number.
+pub fn learning_curve(
+    rows: &[(u64, usize, crate::formats::result_line::ResultLine)],
+) -> Result<String, String> {
+    let points: Vec<(u64, usize, f64, f64)> = rows
+        .iter()
+        .filter_map(|(seed, k, l)| Some((*seed, *k, l.ratio?, l.moving_average?)))
+        .collect();
+    if points.is_empty() {
+        return Err("no completed scenario with a lower bound to plot".to_string());
+    }
+    let last = points.iter().map(|p| p.1).max().unwrap_or(1);
+    let high = points.iter().map(|p| p.2.max(p.3)).fold(1.0, f64::max);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (900, 500)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let mut chart = ChartBuilder::on(&root)
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .caption("learning curve", ("sans-serif", 20))
+            .build_cartesian_2d(0f64..(last as f64 + 1.0), 0f64..(high * 1.05))
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .x_desc("scenario")
+            .y_desc("coverage time / lower bound")
+            .draw()
+            .map_err(|e| e.to_string())?;
+        let mut seeds: Vec<u64> = points.iter().map(|p| p.0).collect();
+        seeds.dedup();
+        for (i, seed) in seeds.iter().enumerate() {
+            let colour = Palette99::pick(i);
+            let mine: Vec<&(u64, usize, f64, f64)> =
+                points.iter().filter(|p| p.0 == *seed).collect();
+            chart
+                .draw_series(
+                    mine.iter()
+                        .map(|p| Circle::new((p.1 as f64, p.2), 2, colour.filled())),
+                )
+                .map_err(|e| e.to_string())?;
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    mine.iter().map(|p| (p.1 as f64, p.3)).collect::<Vec<_>>(),
+                    colour.stroke_width(2),
+                )))
+                .map_err(|e| e.to_string())?
+                .label(format!("seed {seed}, moving average"));
+        }
+        root.present().map_err(|e| e.to_string())?;
+    }
+    Ok(svg)
+}

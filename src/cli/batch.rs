@@ -20,6 +20,7 @@ use rayon::prelude::*;
 
 use super::run::{parse_param_arg, parse_probability};
 use crate::batch::{self, BatchEnv, DEFAULT_STALL_LIMIT, Evaluation, ScenarioKey, Settings, Shard};
+use crate::formats::atomic::write_atomically;
 use crate::formats::result_line::{self, ResultLine};
 use crate::formats::{env_file, replay};
 use crate::policy::PolicySpec;
@@ -63,6 +64,21 @@ pub struct BatchArgs {
     /// the cleanup of the one before (thesis section 2.3); seeds then run in parallel.
     #[arg(long)]
     persistent: bool,
+    /// Start the policy from this learned state (a file written by --save-policy-state);
+    /// with --persistent.
+    #[arg(long, value_name = "IN.json", requires = "persistent")]
+    policy_state: Option<PathBuf>,
+    /// Write what the policy learned by the end of the sequence to this file (versioned
+    /// JSON); with --persistent and one seed.
+    #[arg(long, value_name = "OUT.json", requires = "persistent")]
+    save_policy_state: Option<PathBuf>,
+    /// Write the learning curve to this CSV file: per seed and scenario, coverage time /
+    /// lower bound and its moving average; with --persistent.
+    #[arg(long, value_name = "FILE.csv", requires = "persistent")]
+    curve: Option<PathBuf>,
+    /// Draw the learning curve as SVG; with --persistent.
+    #[arg(long, value_name = "FILE.svg", requires = "persistent")]
+    curve_plot: Option<PathBuf>,
     /// Append the result lines to this file (JSON Lines) instead of printing them.
     #[arg(long, value_name = "FILE.jsonl")]
     out: Option<PathBuf>,
@@ -189,6 +205,26 @@ fn replay_file_name(line: &ResultLine) -> String {
     )
 }
 
+/// The learning curve as CSV: one row per scenario of each persistent sequence.
+fn curve_csv(rows: &[(u64, usize, ResultLine)]) -> String {
+    let mut csv =
+        String::from("seed,scenario,env,completed,time,lower_bound,ratio,moving_average\n");
+    let quoted = |s: &str| format!("\"{}\"", s.replace('"', "\"\""));
+    let number = |x: Option<f64>| x.map_or(String::new(), |x| x.to_string());
+    for (seed, index, line) in rows {
+        csv.push_str(&format!(
+            "{seed},{index},{},{},{},{},{},{}\n",
+            quoted(&line.env),
+            line.completed,
+            line.time,
+            line.lower_bound.map_or(String::new(), |b| b.to_string()),
+            number(line.ratio),
+            number(line.moving_average),
+        ));
+    }
+    csv
+}
+
 fn load(path: &Path) -> BatchEnv {
     BatchEnv {
         name: path.display().to_string(),
@@ -220,7 +256,31 @@ pub fn run(args: BatchArgs) -> anyhow::Result<i32> {
         record: args.replays.is_some(),
     };
     // A policy that cannot be built fails every scenario alike: say so once, up front.
-    settings.build_policy(seeds[0])?;
+    let mut probe = settings.build_policy(seeds[0])?;
+    let initial_state = match &args.policy_state {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("cannot read policy state {}", path.display()))?;
+            let state: serde_json::Value = serde_json::from_str(&text)
+                .map_err(|e| anyhow::anyhow!("policy state {}: not JSON: {e}", path.display()))?;
+            probe.restore(&state).map_err(|why| {
+                anyhow::anyhow!(
+                    "policy state {} for policy '{}': {why}",
+                    path.display(),
+                    settings.policy.name
+                )
+            })?;
+            Some(state)
+        }
+        None => None,
+    };
+    drop(probe);
+    if args.save_policy_state.is_some() && seeds.len() > 1 {
+        anyhow::bail!(
+            "--save-policy-state keeps one learned state: give one seed, not {}",
+            seeds.len()
+        );
+    }
 
     let done: HashSet<ScenarioKey> = match (&args.out, args.resume) {
         (Some(out), true) => batch::done(&result_line::read_finished(out)?),
@@ -266,6 +326,8 @@ pub fn run(args: BatchArgs) -> anyhow::Result<i32> {
     };
 
     let clock = Instant::now();
+    let curve_rows: Mutex<Vec<(u64, usize, ResultLine)>> = Mutex::new(Vec::new());
+    let learned: Mutex<Option<serde_json::Value>> = Mutex::new(None);
     let (progress, skipped) = if args.persistent {
         // One sequence per seed; a sequence already complete in the output is skipped, a
         // partial one runs again from its start (the policy must learn again) but writes
@@ -287,12 +349,28 @@ pub fn run(args: BatchArgs) -> anyhow::Result<i32> {
         let envs: Vec<BatchEnv> = paths.iter().map(|p| load(p)).collect();
         pool.install(|| {
             todo.par_iter().for_each(|&seed| {
-                batch::evaluate_sequence(&envs, seed, &settings, |evaluation| {
-                    let held = done.contains(&ScenarioKey::of(&evaluation.line));
-                    if !held {
-                        progress.record(evaluation);
-                    }
+                let initial = initial_state.as_ref().and_then(|state| {
+                    let mut policy = settings.build_policy(seed).ok()?;
+                    policy.restore(state).ok()?;
+                    Some(policy)
                 });
+                let mut index = 0;
+                let last =
+                    batch::evaluate_sequence(&envs, seed, &settings, initial, |evaluation| {
+                        index += 1;
+                        curve_rows.lock().unwrap_or_else(|p| p.into_inner()).push((
+                            seed,
+                            index,
+                            evaluation.line.clone(),
+                        ));
+                        let held = done.contains(&ScenarioKey::of(&evaluation.line));
+                        if !held {
+                            progress.record(evaluation);
+                        }
+                    });
+                if let Some(state) = last.and_then(|p| p.state()) {
+                    *learned.lock().unwrap_or_else(|p| p.into_inner()) = Some(state);
+                }
             })
         });
         (
@@ -331,6 +409,32 @@ pub fn run(args: BatchArgs) -> anyhow::Result<i32> {
         .take()
     {
         return Err(e);
+    }
+    let mut rows = curve_rows.into_inner().unwrap_or_else(|p| p.into_inner());
+    rows.sort_by_key(|(seed, index, _)| (*seed, *index));
+    if let Some(path) = &args.curve {
+        write_atomically(path, curve_csv(&rows).as_bytes())
+            .with_context(|| format!("cannot write the learning curve {}", path.display()))?;
+    }
+    if let Some(path) = &args.curve_plot {
+        let svg = batch::plot::learning_curve(&rows).map_err(|e| anyhow::anyhow!("{e}"))?;
+        write_atomically(path, svg.as_bytes())
+            .with_context(|| format!("cannot write the learning curve plot {}", path.display()))?;
+    }
+    if let Some(path) = &args.save_policy_state {
+        match learned.into_inner().unwrap_or_else(|p| p.into_inner()) {
+            Some(state) => {
+                let mut text = serde_json::to_string_pretty(&state)?;
+                text.push('\n');
+                write_atomically(path, text.as_bytes())
+                    .with_context(|| format!("cannot write policy state {}", path.display()))?;
+            }
+            None => anyhow::bail!(
+                "policy '{}' learns nothing across scenarios: no state to write to {}",
+                settings.policy.name,
+                path.display()
+            ),
+        }
     }
     let written = progress.written.load(Ordering::Relaxed);
     let failed = progress.failed.load(Ordering::Relaxed);

@@ -197,6 +197,8 @@ pub fn run(args: RunArgs) -> anyhow::Result<i32> {
         wall_ms: (wall_ms * 1000.0).round() / 1000.0,
         replay: args.replay.as_ref().map(|p| p.display().to_string()),
         error: None,
+        ratio: None,
+        moving_average: None,
     };
     if args.json {
         super::emit(&format!("{}\n", serde_json::to_string(&line)?))?;

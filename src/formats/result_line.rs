@@ -41,6 +41,13 @@ pub struct ResultLine {
     /// panicked or made no progress); left out when it ran normally.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub error: Option<String>,
+    /// In a persistent batch, the learning curve: this scenario's coverage time / lower bound
+    /// (completed scenarios only), and the mean of it over the last
+    /// [`crate::batch::CURVE_WINDOW`] completed scenarios of the sequence.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ratio: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub moving_average: Option<f64>,
 }
 
 /// A line of a results file that is not a result line.

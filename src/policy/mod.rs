@@ -3,6 +3,7 @@
 //! Each policy is its own module behind the [`Policy`] trait; [`registry`] builds one from a
 //! name and parameters for every command.
 
+mod adaptive;
 mod crew;
 pub mod external;
 mod high_cover;
@@ -21,6 +22,7 @@ mod tour_follower;
 
 use crate::world::{NextActions, Time, WorldView};
 
+pub use adaptive::{AdaptivePolicy, Arm, Learned};
 pub use external::ExternalPolicy;
 pub use high_cover::CoverAltitude;
 pub use hsfp::HighSweepFirstPolicy;
@@ -71,6 +73,19 @@ pub trait PersistentPolicy: Policy {
     /// Turns the policy that finished a scenario into the policy for the next one, whose first
     /// WorldView is `next`.
     fn cleanup(&mut self, next: &WorldView<'_>);
+
+    /// What the policy learned, as versioned JSON for a state file (`--save-policy-state`),
+    /// the scenario that just ended included; `None` (the default) for a policy that learns
+    /// nothing.
+    fn state(&self) -> Option<serde_json::Value> {
+        None
+    }
+
+    /// Starts again from a state file's contents (`--policy-state`); the error says why the
+    /// file does not fit.
+    fn restore(&mut self, _state: &serde_json::Value) -> Result<(), String> {
+        Err("this policy learns nothing across scenarios, so it takes no state file".to_string())
+    }
 }
 
 impl<P: Policy + ?Sized> Policy for Box<P> {

@@ -10,9 +10,9 @@ use crate::world::rng::{Stream, seeded};
 use super::external;
 use super::params::{ParamDoc, Params, PolicyParams};
 use super::{
-    CoverAltitude, ExternalPolicy, HighSweepFirstPolicy, LowSweepPolicy, MultiRobotForestCoverage,
-    MultiRobotSpanningTreeCoverage, OnlineParams, OnlinePolicy, PersistentPolicy, RandomPolicy,
-    ScriptError, ScriptPolicy, SpanningTreeCoverage,
+    AdaptivePolicy, CoverAltitude, ExternalPolicy, HighSweepFirstPolicy, LowSweepPolicy,
+    MultiRobotForestCoverage, MultiRobotSpanningTreeCoverage, OnlineParams, OnlinePolicy,
+    PersistentPolicy, RandomPolicy, ScriptError, ScriptPolicy, SpanningTreeCoverage,
 };
 
 /// A policy named with its parameters, as recorded in a replay (`{"name": …, "params": {…}}`).
@@ -189,6 +189,12 @@ const ENTRIES: &[PolicyEntry] = &[
             };
             Ok(Box::new(OnlinePolicy::new(params)))
         },
+    },
+    PolicyEntry {
+        name: "adaptive",
+        summary: "learns across scenarios (batch --persistent): per Close density of the maps met, a bandit over online, lsp, online with close_percent 30 and 70, and hsfp; starts as online",
+        params: &[],
+        build: |_, _| Ok(Box::new(AdaptivePolicy::default())),
     },
     PolicyEntry {
         name: "script",

@@ -1,0 +1,200 @@
+//! The learning policy `adaptive` through `oprc batch --persistent`: it starts as `online`,
+//! learns which arm suits the maps, keeps its state in a versioned file, and the batch writes
+//! the learning curve.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn oprc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_oprc"))
+        .args(args)
+        .output()
+        .expect("oprc runs")
+}
+
+fn ok(out: Output) -> String {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// Writes `count` 12×12 Bernoulli maps of Close probability `p` into `dir`.
+fn maps(dir: &Path, p: f64, count: u32) {
+    let spec = dir.join("spec.json");
+    std::fs::write(
+        &spec,
+        format!("{{\"bernoulli\": {{\"close_probability\": {p}, \"width\": 12, \"height\": 12}}}}"),
+    )
+    .expect("write the spec");
+    let maps = dir.join("maps");
+    ok(oprc(&[
+        "generate",
+        "--spec",
+        &spec.display().to_string(),
+        "--count",
+        &count.to_string(),
+        "--seed",
+        "6",
+        "--out",
+        &maps.display().to_string(),
+    ]));
+}
+
+fn lines(text: &str) -> Vec<serde_json::Value> {
+    text.lines()
+        .map(|l| serde_json::from_str(l).expect("a JSON line"))
+        .collect()
+}
+
+#[test]
+fn adaptive_learns_low_sweeping_on_dense_maps_and_keeps_its_state() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    maps(dir.path(), 0.8, 8);
+    let maps = dir.path().join("maps").display().to_string();
+    let state = dir.path().join("state.json");
+    let curve = dir.path().join("curve.csv");
+    let plot = dir.path().join("curve.svg");
+    let text = ok(oprc(&[
+        "batch",
+        &maps,
+        "--policy",
+        "adaptive",
+        "--persistent",
+        "--drones",
+        "2",
+        "--jobs",
+        "1",
+        "--save-policy-state",
+        &state.display().to_string(),
+        "--curve",
+        &curve.display().to_string(),
+        "--curve-plot",
+        &plot.display().to_string(),
+    ]));
+    let mut adaptive = lines(&text);
+    adaptive.sort_by_key(|l| l["env"].as_str().unwrap_or("").to_string());
+    assert_eq!(adaptive.len(), 8);
+    let online = lines(&ok(oprc(&[
+        "run",
+        adaptive[0]["env"].as_str().expect("env"),
+        "--policy",
+        "online",
+        "--drones",
+        "2",
+        "--json",
+    ])));
+    // The first scenario, with nothing learned, is flown exactly as `online` flies it.
+    assert_eq!(adaptive[0]["time"], online[0]["time"]);
+
+    // The curve: ratio per scenario and a moving average of the last ten.
+    let ratios: Vec<f64> = adaptive
+        .iter()
+        .map(|l| l["ratio"].as_f64().expect("a ratio"))
+        .collect();
+    for (k, l) in adaptive.iter().enumerate() {
+        let expected = l["time"].as_f64().unwrap_or(0.0) / l["lower_bound"].as_f64().unwrap_or(1.0);
+        assert!((ratios[k] - expected).abs() < 1e-6);
+        let mean = ratios[..=k].iter().sum::<f64>() / (k + 1) as f64;
+        assert!((l["moving_average"].as_f64().unwrap_or(0.0) - mean).abs() < 1e-5);
+    }
+    let csv = std::fs::read_to_string(&curve).expect("the curve");
+    assert!(csv.starts_with("seed,scenario,env,completed,time,lower_bound,ratio,moving_average\n"));
+    assert_eq!(csv.lines().count(), 9);
+    assert!(
+        std::fs::read_to_string(&plot)
+            .expect("the plot")
+            .contains("<svg")
+    );
+
+    // The state file: versioned, eight scenarios, each a trial of one arm.
+    let saved: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&state).expect("the state")).expect("JSON");
+    assert_eq!(saved["version"], 1);
+    assert_eq!(saved["scenarios"], 8);
+    let tries: Vec<usize> = saved["trials"]
+        .as_array()
+        .expect("trials")
+        .iter()
+        .map(|t| t.as_array().map_or(0, |t| t.len()))
+        .collect();
+    // Each arm once (online, lsp, online30, online70, hsfp), then the best so far.
+    assert_eq!(tries.iter().sum::<usize>(), 8);
+    assert!(tries.iter().all(|&n| n >= 1), "{tries:?}");
+
+    // Starting from the state, the first scenario is no longer plain exploration: the batch
+    // runs and the state grows by the scenarios run.
+    let again = dir.path().join("again.json");
+    ok(oprc(&[
+        "batch",
+        &maps,
+        "--policy",
+        "adaptive",
+        "--persistent",
+        "--drones",
+        "2",
+        "--policy-state",
+        &state.display().to_string(),
+        "--save-policy-state",
+        &again.display().to_string(),
+    ]));
+    let grown: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&again).expect("the state")).expect("JSON");
+    assert_eq!(grown["scenarios"], 16);
+}
+
+#[test]
+fn a_bad_state_file_gets_one_clear_error() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    maps(dir.path(), 0.5, 1);
+    let maps = dir.path().join("maps").display().to_string();
+    let state = dir.path().join("state.json");
+    let cases: [(&str, &str, &str); 4] = [
+        ("adaptive", "not json", "not JSON"),
+        (
+            "adaptive",
+            "{\"version\": 7}",
+            "not an adaptive policy state of version 1 (its \"version\" is 7)",
+        ),
+        (
+            "adaptive",
+            "{\"version\": 1, \"trials\": 3}",
+            "not an adaptive policy state:",
+        ),
+        (
+            "lsp",
+            "{\"version\": 1}",
+            "this policy learns nothing across scenarios",
+        ),
+    ];
+    for (policy, text, expected) in cases {
+        std::fs::write(&state, text).expect("write the state");
+        let out = oprc(&[
+            "batch",
+            &maps,
+            "--policy",
+            policy,
+            "--persistent",
+            "--policy-state",
+            &state.display().to_string(),
+        ]);
+        assert!(!out.status.success(), "{text}");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
+        assert!(stderr.contains(expected), "{text}: {stderr}");
+    }
+    let out = oprc(&[
+        "batch",
+        &maps,
+        "--policy",
+        "adaptive",
+        "--persistent",
+        "--seeds",
+        "0..2",
+        "--save-policy-state",
+        &state.display().to_string(),
+    ]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("give one seed, not 2"));
+}
