@@ -379,7 +379,26 @@ fn persistent_random_carries_its_generator_and_a_persistent_script_starts_over()
     assert_ne!(fresh, carried);
 
     let script = ["--policy", "script", "--param", HSFP];
-    assert_eq!(run(&script, false), run(&script, true));
+    // The same lines, but for the learning curve a persistent batch adds.
+    let without_curve = |lines: Vec<String>| -> Vec<String> {
+        lines
+            .iter()
+            .map(|l| {
+                let mut v: Value = serde_json::from_str(l).unwrap_or_else(|e| panic!("{e}: {l}"));
+                let line = v.as_object_mut().unwrap();
+                line.remove("ratio");
+                line.remove("moving_average");
+                v.to_string()
+            })
+            .collect()
+    };
+    let persistent = run(&script, true);
+    assert!(
+        persistent
+            .iter()
+            .any(|l| l.contains("\"moving_average\":1.277778"))
+    );
+    assert_eq!(run(&script, false), without_curve(persistent));
 }
 
 #[test]
