@@ -160,7 +160,13 @@ pub(crate) fn emit(text: &str) -> anyhow::Result<()> {
 
 fn policies(verbose: bool) -> anyhow::Result<i32> {
     let entries = registry();
-    let width = entries.iter().map(|e| e.name.len()).max().unwrap_or(0);
+    const EXTERNAL: &str = "cmd:PROGRAM ARGS…";
+    let width = entries
+        .iter()
+        .map(|e| e.name.len())
+        .chain([EXTERNAL.chars().count()])
+        .max()
+        .unwrap_or(0);
     let mut out = String::new();
     for entry in entries {
         out.push_str(&format!("{:width$}  {}\n", entry.name, entry.summary));
@@ -172,6 +178,17 @@ fn policies(verbose: bool) -> anyhow::Result<i32> {
                 ));
             }
         }
+    }
+    out.push_str(&format!(
+        "{:width$}  a program in any language speaking JSON Lines on stdin/stdout (SPEC section 12), e.g. --policy \"cmd:python3 examples/python/sweep.py\"\n",
+        EXTERNAL
+    ));
+    if verbose {
+        let p = crate::policy::registry::EXTERNAL_TIMEOUT;
+        out.push_str(&format!(
+            "{:width$}    --param {}=…  {} (default: {})\n",
+            "", p.name, p.doc, p.default
+        ));
     }
     emit(&out)?;
     Ok(0)
