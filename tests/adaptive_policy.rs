@@ -21,12 +21,12 @@ fn ok(out: Output) -> String {
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
-/// Writes `count` 12×12 Bernoulli maps of Close probability `p` into `dir`.
+/// Writes `count` 20×20 Bernoulli maps of Close probability `p` into `dir`.
 fn maps(dir: &Path, p: f64, count: u32) {
     let spec = dir.join("spec.json");
     std::fs::write(
         &spec,
-        format!("{{\"bernoulli\": {{\"close_probability\": {p}, \"width\": 12, \"height\": 12}}}}"),
+        format!("{{\"bernoulli\": {{\"close_probability\": {p}, \"width\": 20, \"height\": 20}}}}"),
     )
     .expect("write the spec");
     let maps = dir.join("maps");
@@ -52,7 +52,7 @@ fn lines(text: &str) -> Vec<serde_json::Value> {
 #[test]
 fn adaptive_learns_low_sweeping_on_dense_maps_and_keeps_its_state() {
     let dir = tempfile::tempdir().expect("a temporary folder");
-    maps(dir.path(), 0.8, 8);
+    maps(dir.path(), 0.8, 16);
     let maps = dir.path().join("maps").display().to_string();
     let state = dir.path().join("state.json");
     let curve = dir.path().join("curve.csv");
@@ -74,20 +74,36 @@ fn adaptive_learns_low_sweeping_on_dense_maps_and_keeps_its_state() {
         "--curve-plot",
         &plot.display().to_string(),
     ]));
-    let mut adaptive = lines(&text);
-    adaptive.sort_by_key(|l| l["env"].as_str().unwrap_or("").to_string());
-    assert_eq!(adaptive.len(), 8);
-    let online = lines(&ok(oprc(&[
-        "run",
-        adaptive[0]["env"].as_str().expect("env"),
-        "--policy",
-        "online",
-        "--drones",
-        "2",
-        "--json",
-    ])));
+    let sorted = |text: &str| {
+        let mut lines = lines(text);
+        lines.sort_by_key(|l| l["env"].as_str().unwrap_or("").to_string());
+        lines
+    };
+    let adaptive = sorted(&text);
+    assert_eq!(adaptive.len(), 16);
+    let fixed = |policy: &str| {
+        sorted(&ok(oprc(&[
+            "batch", &maps, "--policy", policy, "--drones", "2", "--jobs", "1",
+        ])))
+    };
+    let (online, lsp) = (fixed("online"), fixed("lsp"));
     // The first scenario, with nothing learned, is flown exactly as `online` flies it.
     assert_eq!(adaptive[0]["time"], online[0]["time"]);
+    // On dense maps sweeping Low wins; once every arm was tried (5 scenarios) and a few more
+    // seen, the last 8 scenarios are within 5 % of `lsp` and better than `online`.
+    let last8 = |lines: &[serde_json::Value]| -> u64 {
+        lines[8..]
+            .iter()
+            .map(|l| l["time"].as_u64().unwrap_or(0))
+            .sum()
+    };
+    assert!(
+        last8(&adaptive) as f64 <= 1.05 * last8(&lsp) as f64,
+        "adaptive {} lsp {}",
+        last8(&adaptive),
+        last8(&lsp)
+    );
+    assert!(last8(&adaptive) < last8(&online));
 
     // The curve: ratio per scenario and a moving average of the last ten.
     let ratios: Vec<f64> = adaptive
@@ -97,23 +113,24 @@ fn adaptive_learns_low_sweeping_on_dense_maps_and_keeps_its_state() {
     for (k, l) in adaptive.iter().enumerate() {
         let expected = l["time"].as_f64().unwrap_or(0.0) / l["lower_bound"].as_f64().unwrap_or(1.0);
         assert!((ratios[k] - expected).abs() < 1e-6);
-        let mean = ratios[..=k].iter().sum::<f64>() / (k + 1) as f64;
+        let window = &ratios[k.saturating_sub(9)..=k];
+        let mean = window.iter().sum::<f64>() / window.len() as f64;
         assert!((l["moving_average"].as_f64().unwrap_or(0.0) - mean).abs() < 1e-5);
     }
     let csv = std::fs::read_to_string(&curve).expect("the curve");
     assert!(csv.starts_with("seed,scenario,env,completed,time,lower_bound,ratio,moving_average\n"));
-    assert_eq!(csv.lines().count(), 9);
+    assert_eq!(csv.lines().count(), 17);
     assert!(
         std::fs::read_to_string(&plot)
             .expect("the plot")
             .contains("<svg")
     );
 
-    // The state file: versioned, eight scenarios, each a trial of one arm.
+    // The state file: versioned, sixteen scenarios, each a trial of one arm.
     let saved: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&state).expect("the state")).expect("JSON");
     assert_eq!(saved["version"], 1);
-    assert_eq!(saved["scenarios"], 8);
+    assert_eq!(saved["scenarios"], 16);
     let tries: Vec<usize> = saved["trials"]
         .as_array()
         .expect("trials")
@@ -121,7 +138,7 @@ fn adaptive_learns_low_sweeping_on_dense_maps_and_keeps_its_state() {
         .map(|t| t.as_array().map_or(0, |t| t.len()))
         .collect();
     // Each arm once (online, lsp, online30, online70, hsfp), then the best so far.
-    assert_eq!(tries.iter().sum::<usize>(), 8);
+    assert_eq!(tries.iter().sum::<usize>(), 16);
     assert!(tries.iter().all(|&n| n >= 1), "{tries:?}");
 
     // Starting from the state, the first scenario is no longer plain exploration: the batch
@@ -142,7 +159,7 @@ fn adaptive_learns_low_sweeping_on_dense_maps_and_keeps_its_state() {
     ]));
     let grown: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&again).expect("the state")).expect("JSON");
-    assert_eq!(grown["scenarios"], 16);
+    assert_eq!(grown["scenarios"], 32);
 }
 
 #[test]

@@ -402,3 +402,57 @@ impl PersistentPolicy for AdaptivePolicy {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn with_trials(density: f64, costs: [&[f64]; 5]) -> Learned {
+        let mut learned = Learned {
+            density: Some(density),
+            ..Learned::default()
+        };
+        for (k, costs) in costs.iter().enumerate() {
+            learned.trials[k] = costs.iter().map(|&cost| Trial { density, cost }).collect();
+        }
+        learned
+    }
+
+    #[test]
+    fn nothing_learned_flies_online_then_every_arm_is_tried_in_order() {
+        assert_eq!(Learned::default().choose(), Arm::Online);
+        let learned = with_trials(0.8, [&[1.5], &[1.3], &[], &[], &[]]);
+        assert_eq!(learned.choose(), Arm::Online30);
+    }
+
+    #[test]
+    fn the_cheapest_arm_wins_once_all_were_tried_and_far_trials_do_not_count() {
+        let learned = with_trials(0.8, [&[1.5, 1.5], &[1.3, 1.3], &[1.5], &[1.6], &[1.7]]);
+        assert_eq!(learned.choose(), Arm::Lsp);
+        // Moved to density 0.1, nothing tried there counts (weight exp(-0.5·14²)).
+        let moved = Learned {
+            density: Some(0.1),
+            ..learned
+        };
+        assert_eq!(moved.choose(), Arm::Online);
+        assert!(moved.near(0.1).iter().all(|n| n.tries < 1e-20));
+    }
+
+    #[test]
+    fn a_state_round_trips_and_a_bad_one_is_refused() {
+        let learned = with_trials(0.3, [&[2.0], &[3.0], &[], &[], &[]]);
+        let json = serde_json::to_value(&learned).expect("serialises");
+        assert_eq!(Learned::from_json(&json), Ok(learned));
+        let wrong = serde_json::json!({"version": 2});
+        assert_eq!(
+            Learned::from_json(&wrong),
+            Err("not an adaptive policy state of version 1 (its \"version\" is 2)".to_string())
+        );
+        let mut short = json.clone();
+        short["trials"] = serde_json::json!([[]]);
+        assert_eq!(
+            Learned::from_json(&short),
+            Err("not an adaptive policy state: expected the trials of 5 arms".to_string())
+        );
+    }
+}
