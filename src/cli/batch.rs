@@ -258,20 +258,11 @@ pub fn run(args: BatchArgs) -> anyhow::Result<i32> {
     // A policy that cannot be built fails every scenario alike: say so once, up front.
     let mut probe = settings.build_policy(seeds[0])?;
     let initial_state = match &args.policy_state {
-        Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("cannot read policy state {}", path.display()))?;
-            let state: serde_json::Value = serde_json::from_str(&text)
-                .map_err(|e| anyhow::anyhow!("policy state {}: not JSON: {e}", path.display()))?;
-            probe.restore(&state).map_err(|why| {
-                anyhow::anyhow!(
-                    "policy state {} for policy '{}': {why}",
-                    path.display(),
-                    settings.policy.name
-                )
-            })?;
-            Some(state)
-        }
+        Some(path) => Some(super::run::restore_policy_state(
+            path,
+            probe.as_mut(),
+            &settings.policy.name,
+        )?),
         None => None,
     };
     drop(probe);
@@ -422,19 +413,8 @@ pub fn run(args: BatchArgs) -> anyhow::Result<i32> {
             .with_context(|| format!("cannot write the learning curve plot {}", path.display()))?;
     }
     if let Some(path) = &args.save_policy_state {
-        match learned.into_inner().unwrap_or_else(|p| p.into_inner()) {
-            Some(state) => {
-                let mut text = serde_json::to_string_pretty(&state)?;
-                text.push('\n');
-                write_atomically(path, text.as_bytes())
-                    .with_context(|| format!("cannot write policy state {}", path.display()))?;
-            }
-            None => anyhow::bail!(
-                "policy '{}' learns nothing across scenarios: no state to write to {}",
-                settings.policy.name,
-                path.display()
-            ),
-        }
+        let state = learned.into_inner().unwrap_or_else(|p| p.into_inner());
+        super::run::save_policy_state(path, state, &settings.policy.name)?;
     }
     let written = progress.written.load(Ordering::Relaxed);
     let failed = progress.failed.load(Ordering::Relaxed);

@@ -8,10 +8,11 @@ use anyhow::{Context, bail};
 use clap::Args;
 
 use crate::bound::lower_bound;
+use crate::formats::atomic::write_atomically;
 use crate::formats::env_file;
 use crate::formats::replay::{self, Replay};
 use crate::formats::result_line::ResultLine;
-use crate::policy::{PolicyContext, PolicySpec, build, external, parse_param};
+use crate::policy::{PersistentPolicy, PolicyContext, PolicySpec, build, external, parse_param};
 use crate::world::{
     DEFAULT_TIME_LIMIT, Drone, Failure, MAX_DRONES, MAX_TIME_LIMIT, Position, Scenario,
     ScenarioConfig, ScenarioError, Stepping, Time,
@@ -59,6 +60,12 @@ pub struct RunArgs {
     /// Write the replay to this file.
     #[arg(long, value_name = "FILE")]
     replay: Option<PathBuf>,
+    /// Start the policy from this learned state (written by --save-policy-state).
+    #[arg(long, value_name = "IN.json")]
+    policy_state: Option<PathBuf>,
+    /// Write what the policy learned, this scenario included, to this file.
+    #[arg(long, value_name = "OUT.json")]
+    save_policy_state: Option<PathBuf>,
     /// Print one JSON result object (a batch result line).
     #[arg(long)]
     json: bool,
@@ -96,6 +103,40 @@ pub(super) fn parse_position(text: &str) -> Result<Position, String> {
     text.split_once(',')
         .and_then(|(x, y)| Some((x.trim().parse().ok()?, y.trim().parse().ok()?)))
         .ok_or_else(|| "expected X,Y, e.g. 0,0".to_string())
+}
+
+/// Reads a state file (`--policy-state`) into `policy`; `name` is the policy's, for errors.
+pub(super) fn restore_policy_state(
+    path: &std::path::Path,
+    policy: &mut dyn PersistentPolicy,
+    name: &str,
+) -> anyhow::Result<serde_json::Value> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("cannot read policy state {}", path.display()))?;
+    let state: serde_json::Value = serde_json::from_str(&text)
+        .map_err(|e| anyhow::anyhow!("policy state {}: not JSON: {e}", path.display()))?;
+    policy.restore(&state).map_err(|why| {
+        anyhow::anyhow!("policy state {} for policy '{name}': {why}", path.display())
+    })?;
+    Ok(state)
+}
+
+/// Writes a policy's learned state (`--save-policy-state`).
+pub(super) fn save_policy_state(
+    path: &std::path::Path,
+    state: Option<serde_json::Value>,
+    name: &str,
+) -> anyhow::Result<()> {
+    let Some(state) = state else {
+        bail!(
+            "policy '{name}' learns nothing across scenarios: no state to write to {}",
+            path.display()
+        );
+    };
+    let mut text = serde_json::to_string_pretty(&state)?;
+    text.push('\n');
+    write_atomically(path, text.as_bytes())
+        .with_context(|| format!("cannot write policy state {}", path.display()))
 }
 
 /// Puts `--policy-timeout` into an external policy's parameters (where a replay records it).
@@ -154,13 +195,16 @@ pub fn run(args: RunArgs) -> anyhow::Result<i32> {
             Stepping::EventDriven
         },
     };
-    let policy = build(
+    let mut policy = build(
         &spec,
         &PolicyContext {
             drones: args.drones,
             seed: args.seed,
         },
     )?;
+    if let Some(path) = &args.policy_state {
+        restore_policy_state(path, policy.as_mut(), &spec.name)?;
+    }
     let scenario = Scenario::new(Arc::clone(&env), policy, &config).map_err(|e| match e {
         ScenarioError::Environment(_) => {
             anyhow::Error::from(e).context(format!("environment file {}", args.env.display()))
@@ -169,12 +213,15 @@ pub fn run(args: RunArgs) -> anyhow::Result<i32> {
     })?;
     let start = scenario.world().ensemble()[0].1.position().ground;
     let clock = Instant::now();
-    let (outcome, _) = scenario.run();
+    let (outcome, policy) = scenario.run();
     let wall_ms = clock.elapsed().as_secs_f64() * 1e3;
     if let Some(error) = &outcome.error {
         bail!("{error} (the scenario stopped at t = {})", outcome.time);
     }
 
+    if let Some(path) = &args.save_policy_state {
+        save_policy_state(path, policy.state(), &spec.name)?;
+    }
     if let Some(path) = &args.replay {
         let recorded = Replay::record(&env, &config, spec.clone(), &outcome);
         replay::write(path, &recorded)
