@@ -13,12 +13,14 @@
 //! `hsfp` (scan everything High first). The choice is a contextual bandit: the context is the
 //! Close density of the last scenario's map (the belief about the next one). Each arm keeps
 //! its trials (density, cost); near a density `d` a trial counts with the Gaussian weight
-//! `exp(−((density − d) / 0.05)² / 2)`, giving each arm weighted tries and a weighted mean
-//! cost. An arm with less than half a try near `d` is tried first, in the order above; then
-//! the arm with the lowest optimistic cost is flown: `mean − 0.05 · best mean · sqrt(ln n /
-//! tries)` (UCB1 with a small exploration weight: where the choice matters the arms' costs
-//! differ by more than 5 %, so a weak arm is rarely tried again). A new distribution has
-//! other densities, so its trials are its own: after a switch the arms are tried afresh at
+//! `exp(−((density − d) / bandwidth)² / 2)` (bandwidth 0.1), giving each arm weighted tries
+//! and a weighted mean cost. An arm with less than half a try near `d` is tried first, in the
+//! order above; then the arm with the lowest optimistic cost is flown: `mean − exploration ·
+//! best mean · sqrt(ln n / tries)` (UCB1 with a small exploration weight, 0.05: where the
+//! choice matters the arms' costs differ by more than 5 %, so a weak arm is rarely tried
+//! again). Both are parameters ([`Tuning`]); the defaults were the best of a small grid
+//! (bandwidth 0.05, 0.1, 0.2 × exploration 0.02, 0.05) on the datasets of the README.
+//! A new distribution has other densities, so its trials are its own: after a switch the arms are tried afresh at
 //! once, and a return to an earlier distribution finds what was learned there. (The density
 //! of a map is known only once it is flown; the scenario right after a switch is flown with
 //! the old distribution's choice.)
@@ -42,15 +44,27 @@ use super::{
 /// Version of the state file; a file of another version is refused.
 pub const STATE_VERSION: u32 = 1;
 
-/// How far apart two maps' Close densities may be for one's trial to count for the other:
-/// the standard deviation of the Gaussian kernel that weighs trials.
-const BANDWIDTH: f64 = 0.05;
+/// How the bandit weighs what it learned (`--param bandwidth=…`, `--param exploration=…`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tuning {
+    /// How far apart two maps' Close densities may be for one's trial to count for the
+    /// other: the standard deviation of the Gaussian kernel that weighs trials.
+    pub bandwidth: f64,
+    /// Exploration weight of UCB1, as a share of the best mean cost.
+    pub exploration: f64,
+}
+
+impl Default for Tuning {
+    fn default() -> Tuning {
+        Tuning {
+            bandwidth: 0.1,
+            exploration: 0.05,
+        }
+    }
+}
 
 /// Kernel-weighted tries below which an arm counts as untried near a density.
 const UNTRIED: f64 = 0.5;
-
-/// Exploration weight, as a share of the best mean cost.
-const EXPLORATION: f64 = 0.05;
 
 /// The fixed strategies `adaptive` chooses among, in the order a new bin tries them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -185,13 +199,13 @@ impl Learned {
     }
 
     /// How each arm did on maps of about `density`.
-    fn near(&self, density: f64) -> Vec<Near> {
+    fn near(&self, density: f64, bandwidth: f64) -> Vec<Near> {
         self.trials
             .iter()
             .map(|trials| {
                 let (mut weight, mut cost) = (0.0, 0.0);
                 for t in trials {
-                    let z = (t.density - density) / BANDWIDTH;
+                    let z = (t.density - density) / bandwidth;
                     let w = (-0.5 * z * z).exp();
                     weight += w;
                     cost += w * t.cost;
@@ -205,11 +219,11 @@ impl Learned {
     }
 
     /// The arm for the next scenario.
-    pub fn choose(&self) -> Arm {
+    pub fn choose(&self, tuning: Tuning) -> Arm {
         let Some(density) = self.density else {
             return Arm::Online;
         };
-        let arms = self.near(density);
+        let arms = self.near(density, tuning.bandwidth);
         if let Some(k) = arms.iter().position(|r| r.tries < UNTRIED) {
             return Arm::ALL[k];
         }
@@ -218,8 +232,9 @@ impl Learned {
             .iter()
             .map(|r| r.mean_cost)
             .fold(f64::INFINITY, f64::min);
-        let optimistic =
-            |r: &Near| r.mean_cost - EXPLORATION * best * (total.ln().max(0.0) / r.tries).sqrt();
+        let optimistic = |r: &Near| {
+            r.mean_cost - tuning.exploration * best * (total.ln().max(0.0) / r.tries).sqrt()
+        };
         let mut choice = 0;
         for k in 1..arms.len() {
             if optimistic(&arms[k]) < optimistic(&arms[choice]) {
@@ -327,6 +342,7 @@ impl Watch {
 /// The `adaptive` policy (see the module documentation).
 pub struct AdaptivePolicy {
     learned: Learned,
+    tuning: Tuning,
     arm: Arm,
     inner: Box<dyn PersistentPolicy>,
     watch: Watch,
@@ -334,17 +350,18 @@ pub struct AdaptivePolicy {
 
 impl Default for AdaptivePolicy {
     fn default() -> AdaptivePolicy {
-        AdaptivePolicy::new(Learned::default())
+        AdaptivePolicy::new(Learned::default(), Tuning::default())
     }
 }
 
 impl AdaptivePolicy {
     /// Starts from what was learned before (a state file), or from nothing
     /// (`Learned::default()`).
-    pub fn new(learned: Learned) -> AdaptivePolicy {
-        let arm = learned.choose();
+    pub fn new(learned: Learned, tuning: Tuning) -> AdaptivePolicy {
+        let arm = learned.choose(tuning);
         AdaptivePolicy {
             learned,
+            tuning,
             arm,
             inner: arm.build(),
             watch: Watch::default(),
@@ -389,7 +406,7 @@ impl PersistentPolicy for AdaptivePolicy {
     fn cleanup(&mut self, _next: &WorldView<'_>) {
         self.learned = self.learned();
         self.watch = Watch::default();
-        self.arm = self.learned.choose();
+        self.arm = self.learned.choose(self.tuning);
         self.inner = self.arm.build();
     }
 
@@ -398,7 +415,7 @@ impl PersistentPolicy for AdaptivePolicy {
     }
 
     fn restore(&mut self, state: &serde_json::Value) -> Result<(), String> {
-        *self = AdaptivePolicy::new(Learned::from_json(state)?);
+        *self = AdaptivePolicy::new(Learned::from_json(state)?, self.tuning);
         Ok(())
     }
 }
@@ -420,22 +437,22 @@ mod tests {
 
     #[test]
     fn nothing_learned_flies_online_then_every_arm_is_tried_in_order() {
-        assert_eq!(Learned::default().choose(), Arm::Online);
+        assert_eq!(Learned::default().choose(Tuning::default()), Arm::Online);
         let learned = with_trials(0.8, [&[1.5], &[1.3], &[], &[], &[]]);
-        assert_eq!(learned.choose(), Arm::Online30);
+        assert_eq!(learned.choose(Tuning::default()), Arm::Online30);
     }
 
     #[test]
     fn the_cheapest_arm_wins_once_all_were_tried_and_far_trials_do_not_count() {
         let learned = with_trials(0.8, [&[1.5, 1.5], &[1.3, 1.3], &[1.5], &[1.6], &[1.7]]);
-        assert_eq!(learned.choose(), Arm::Lsp);
+        assert_eq!(learned.choose(Tuning::default()), Arm::Lsp);
         // Moved to density 0.1, nothing tried there counts (weight exp(-0.5·14²)).
         let moved = Learned {
             density: Some(0.1),
             ..learned
         };
-        assert_eq!(moved.choose(), Arm::Online);
-        assert!(moved.near(0.1).iter().all(|n| n.tries < 1e-20));
+        assert_eq!(moved.choose(Tuning::default()), Arm::Online);
+        assert!(moved.near(0.1, 0.05).iter().all(|n| n.tries < 1e-20));
     }
 
     #[test]

@@ -22,7 +22,7 @@ mod tour_follower;
 
 use crate::world::{NextActions, Time, WorldView};
 
-pub use adaptive::{AdaptivePolicy, Arm, Learned};
+pub use adaptive::{AdaptivePolicy, Arm, Learned, Tuning};
 pub use external::ExternalPolicy;
 pub use high_cover::CoverAltitude;
 pub use hsfp::HighSweepFirstPolicy;

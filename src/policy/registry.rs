@@ -10,9 +10,9 @@ use crate::world::rng::{Stream, seeded};
 use super::external;
 use super::params::{ParamDoc, Params, PolicyParams};
 use super::{
-    AdaptivePolicy, CoverAltitude, ExternalPolicy, HighSweepFirstPolicy, LowSweepPolicy,
+    AdaptivePolicy, CoverAltitude, ExternalPolicy, HighSweepFirstPolicy, Learned, LowSweepPolicy,
     MultiRobotForestCoverage, MultiRobotSpanningTreeCoverage, OnlineParams, OnlinePolicy,
-    PersistentPolicy, RandomPolicy, ScriptError, ScriptPolicy, SpanningTreeCoverage,
+    PersistentPolicy, RandomPolicy, ScriptError, ScriptPolicy, SpanningTreeCoverage, Tuning,
 };
 
 /// A policy named with its parameters, as recorded in a replay (`{"name": …, "params": {…}}`).
@@ -193,8 +193,41 @@ const ENTRIES: &[PolicyEntry] = &[
     PolicyEntry {
         name: "adaptive",
         summary: "learns across scenarios (batch --persistent): per Close density of the maps met, a bandit over online, lsp, online with close_percent 30 and 70, and hsfp; starts as online",
-        params: &[],
-        build: |_, _| Ok(Box::new(AdaptivePolicy::default())),
+        params: &[
+            ParamDoc {
+                name: "bandwidth",
+                default: "0.1",
+                doc: "how far apart (in Close density) two maps may be for what one taught to count for the other",
+            },
+            ParamDoc {
+                name: "exploration",
+                default: "0.05",
+                doc: "UCB1 exploration weight, as a share of the best mean cost",
+            },
+        ],
+        build: |p, _| {
+            let d = Tuning::default();
+            let number = |name: &str, v: Option<f64>, default: f64, zero: bool| match v {
+                None => Ok(default),
+                Some(v) if v.is_finite() && (v > 0.0 || (zero && v == 0.0)) => Ok(v),
+                Some(v) => Err(PolicyError::BadParam {
+                    policy: "adaptive".to_string(),
+                    param: name.to_string(),
+                    expected: if zero {
+                        "a number of at least 0"
+                    } else {
+                        "a positive number"
+                    }
+                    .to_string(),
+                    got: v.to_string(),
+                }),
+            };
+            let tuning = Tuning {
+                bandwidth: number("bandwidth", p.f64("bandwidth")?, d.bandwidth, false)?,
+                exploration: number("exploration", p.f64("exploration")?, d.exploration, true)?,
+            };
+            Ok(Box::new(AdaptivePolicy::new(Learned::default(), tuning)))
+        },
     },
     PolicyEntry {
         name: "script",
