@@ -215,3 +215,91 @@ fn a_bad_state_file_gets_one_clear_error() {
     ]);
     assert!(String::from_utf8_lossy(&out.stderr).contains("give one seed, not 2"));
 }
+
+/// Mean coverage time of scenarios `from..to` of a batch's lines (sorted by map name).
+fn mean_time(lines: &[serde_json::Value], from: usize, to: usize) -> f64 {
+    lines[from..to]
+        .iter()
+        .map(|l| l["time"].as_f64().unwrap_or(f64::INFINITY))
+        .sum::<f64>()
+        / (to - from) as f64
+}
+
+/// The targets on the README's datasets (30×30 Bernoulli maps, 60 each, seed 6,
+/// 3 drones): it starts as `online`; after 20 scenarios it is within 5 % of the best fixed
+/// strategy in hindsight; after a switch from p = 0.1 to p = 0.8 it recovers within 20.
+#[test]
+fn adaptive_meets_the_learning_targets() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let make = |p: f64| {
+        let sub = dir.path().join(format!("p{p}"));
+        std::fs::create_dir_all(&sub).expect("a folder");
+        let spec = sub.join("spec.json");
+        std::fs::write(
+            &spec,
+            format!(
+                "{{\"bernoulli\": {{\"close_probability\": {p}, \"width\": 30, \"height\": 30}}}}"
+            ),
+        )
+        .expect("write the spec");
+        let maps = sub.join("maps");
+        ok(oprc(&[
+            "generate",
+            "--spec",
+            &spec.display().to_string(),
+            "--count",
+            "60",
+            "--seed",
+            "6",
+            "--out",
+            &maps.display().to_string(),
+        ]));
+        maps
+    };
+    let (sparse, dense) = (make(0.1), make(0.8));
+    let switch = dir.path().join("switch");
+    std::fs::create_dir_all(&switch).expect("a folder");
+    for k in 0..60 {
+        let from = if k < 30 { &sparse } else { &dense };
+        std::fs::copy(
+            from.join(format!("map-{k:04}.env")),
+            switch.join(format!("s{k:02}.env")),
+        )
+        .expect("copy a map");
+    }
+    let batch = |maps: &Path, policy: &str, persistent: bool| {
+        let maps = maps.display().to_string();
+        let mut args = vec!["batch", &maps, "--policy", policy, "--drones", "3"];
+        if persistent {
+            args.push("--persistent");
+        }
+        let mut lines = lines(&ok(oprc(&args)));
+        lines.sort_by_key(|l| l["env"].as_str().unwrap_or("").to_string());
+        assert_eq!(lines.len(), 60);
+        lines
+    };
+    for maps in [&sparse, &dense, &switch] {
+        let adaptive = batch(maps, "adaptive", true);
+        let fixed: Vec<Vec<serde_json::Value>> = ["online", "lsp", "hsfp"]
+            .iter()
+            .map(|p| batch(maps, p, false))
+            .collect();
+        assert_eq!(
+            adaptive[0]["time"],
+            fixed[0][0]["time"],
+            "{}",
+            maps.display()
+        );
+        let (from, to) = if maps == &switch { (50, 60) } else { (20, 60) };
+        let best = fixed
+            .iter()
+            .map(|f| mean_time(f, from, to))
+            .fold(f64::INFINITY, f64::min);
+        let mine = mean_time(&adaptive, from, to);
+        assert!(
+            mine <= 1.05 * best,
+            "{}: adaptive {mine} against the best fixed {best}",
+            maps.display()
+        );
+    }
+}
