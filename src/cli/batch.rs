@@ -20,6 +20,7 @@ use rayon::prelude::*;
 
 use super::run::{parse_param_arg, parse_probability};
 use crate::batch::{self, BatchEnv, DEFAULT_STALL_LIMIT, Evaluation, ScenarioKey, Settings, Shard};
+use crate::formats::atomic::write_atomically;
 use crate::formats::result_line::{self, ResultLine};
 use crate::formats::{env_file, replay};
 use crate::policy::PolicySpec;
@@ -33,6 +34,10 @@ pub struct BatchArgs {
     /// Policy name (see `oprc policies`).
     #[arg(long, short)]
     policy: String,
+    /// Seconds an external policy (`cmd:PROGRAM ARGS…`) has to answer one decision
+    /// (default 5).
+    #[arg(long, value_name = "SECONDS")]
+    policy_timeout: Option<f64>,
     /// A policy parameter; the value is JSON when it parses as JSON, else a string.
     #[arg(long = "param", value_name = "KEY=VALUE", value_parser = parse_param_arg)]
     params: Vec<(String, serde_json::Value)>,
@@ -59,6 +64,21 @@ pub struct BatchArgs {
     /// the cleanup of the one before (thesis section 2.3); seeds then run in parallel.
     #[arg(long)]
     persistent: bool,
+    /// Start the policy from this learned state (a file written by --save-policy-state);
+    /// with --persistent.
+    #[arg(long, value_name = "IN.json", requires = "persistent")]
+    policy_state: Option<PathBuf>,
+    /// Write what the policy learned by the end of the sequence to this file (versioned
+    /// JSON); with --persistent and one seed.
+    #[arg(long, value_name = "OUT.json", requires = "persistent")]
+    save_policy_state: Option<PathBuf>,
+    /// Write the learning curve to this CSV file: per seed and scenario, coverage time /
+    /// lower bound and its moving average; with --persistent.
+    #[arg(long, value_name = "FILE.csv", requires = "persistent")]
+    curve: Option<PathBuf>,
+    /// Draw the learning curve as SVG; with --persistent.
+    #[arg(long, value_name = "FILE.svg", requires = "persistent")]
+    curve_plot: Option<PathBuf>,
     /// Append the result lines to this file (JSON Lines) instead of printing them.
     #[arg(long, value_name = "FILE.jsonl")]
     out: Option<PathBuf>,
@@ -185,6 +205,26 @@ fn replay_file_name(line: &ResultLine) -> String {
     )
 }
 
+/// The learning curve as CSV: one row per scenario of each persistent sequence.
+fn curve_csv(rows: &[(u64, usize, ResultLine)]) -> String {
+    let mut csv =
+        String::from("seed,scenario,env,completed,time,lower_bound,ratio,moving_average\n");
+    let quoted = |s: &str| format!("\"{}\"", s.replace('"', "\"\""));
+    let number = |x: Option<f64>| x.map_or(String::new(), |x| x.to_string());
+    for (seed, index, line) in rows {
+        csv.push_str(&format!(
+            "{seed},{index},{},{},{},{},{},{}\n",
+            quoted(&line.env),
+            line.completed,
+            line.time,
+            line.lower_bound.map_or(String::new(), |b| b.to_string()),
+            number(line.ratio),
+            number(line.moving_average),
+        ));
+    }
+    csv
+}
+
 fn load(path: &Path) -> BatchEnv {
     BatchEnv {
         name: path.display().to_string(),
@@ -206,6 +246,7 @@ pub fn run(args: BatchArgs) -> anyhow::Result<i32> {
 
     let mut spec = PolicySpec::named(&args.policy);
     spec.params.extend(args.params.iter().cloned());
+    super::run::external_timeout(&mut spec, args.policy_timeout)?;
     let settings = Settings {
         policy: spec,
         drones: args.drones,
@@ -215,7 +256,22 @@ pub fn run(args: BatchArgs) -> anyhow::Result<i32> {
         record: args.replays.is_some(),
     };
     // A policy that cannot be built fails every scenario alike: say so once, up front.
-    settings.build_policy(seeds[0])?;
+    let mut probe = settings.build_policy(seeds[0])?;
+    let initial_state = match &args.policy_state {
+        Some(path) => Some(super::run::restore_policy_state(
+            path,
+            probe.as_mut(),
+            &settings.policy.name,
+        )?),
+        None => None,
+    };
+    drop(probe);
+    if args.save_policy_state.is_some() && seeds.len() > 1 {
+        anyhow::bail!(
+            "--save-policy-state keeps one learned state: give one seed, not {}",
+            seeds.len()
+        );
+    }
 
     let done: HashSet<ScenarioKey> = match (&args.out, args.resume) {
         (Some(out), true) => batch::done(&result_line::read_finished(out)?),
@@ -261,6 +317,8 @@ pub fn run(args: BatchArgs) -> anyhow::Result<i32> {
     };
 
     let clock = Instant::now();
+    let curve_rows: Mutex<Vec<(u64, usize, ResultLine)>> = Mutex::new(Vec::new());
+    let learned: Mutex<Option<serde_json::Value>> = Mutex::new(None);
     let (progress, skipped) = if args.persistent {
         // One sequence per seed; a sequence already complete in the output is skipped, a
         // partial one runs again from its start (the policy must learn again) but writes
@@ -282,12 +340,28 @@ pub fn run(args: BatchArgs) -> anyhow::Result<i32> {
         let envs: Vec<BatchEnv> = paths.iter().map(|p| load(p)).collect();
         pool.install(|| {
             todo.par_iter().for_each(|&seed| {
-                batch::evaluate_sequence(&envs, seed, &settings, |evaluation| {
-                    let held = done.contains(&ScenarioKey::of(&evaluation.line));
-                    if !held {
-                        progress.record(evaluation);
-                    }
+                let initial = initial_state.as_ref().and_then(|state| {
+                    let mut policy = settings.build_policy(seed).ok()?;
+                    policy.restore(state).ok()?;
+                    Some(policy)
                 });
+                let mut index = 0;
+                let last =
+                    batch::evaluate_sequence(&envs, seed, &settings, initial, |evaluation| {
+                        index += 1;
+                        curve_rows.lock().unwrap_or_else(|p| p.into_inner()).push((
+                            seed,
+                            index,
+                            evaluation.line.clone(),
+                        ));
+                        let held = done.contains(&ScenarioKey::of(&evaluation.line));
+                        if !held {
+                            progress.record(evaluation);
+                        }
+                    });
+                if let Some(state) = last.and_then(|p| p.state()) {
+                    *learned.lock().unwrap_or_else(|p| p.into_inner()) = Some(state);
+                }
             })
         });
         (
@@ -326,6 +400,21 @@ pub fn run(args: BatchArgs) -> anyhow::Result<i32> {
         .take()
     {
         return Err(e);
+    }
+    let mut rows = curve_rows.into_inner().unwrap_or_else(|p| p.into_inner());
+    rows.sort_by_key(|(seed, index, _)| (*seed, *index));
+    if let Some(path) = &args.curve {
+        write_atomically(path, curve_csv(&rows).as_bytes())
+            .with_context(|| format!("cannot write the learning curve {}", path.display()))?;
+    }
+    if let Some(path) = &args.curve_plot {
+        let svg = batch::plot::learning_curve(&rows).map_err(|e| anyhow::anyhow!("{e}"))?;
+        write_atomically(path, svg.as_bytes())
+            .with_context(|| format!("cannot write the learning curve plot {}", path.display()))?;
+    }
+    if let Some(path) = &args.save_policy_state {
+        let state = learned.into_inner().unwrap_or_else(|p| p.into_inner());
+        super::run::save_policy_state(path, state, &settings.policy.name)?;
     }
     let written = progress.written.load(Ordering::Relaxed);
     let failed = progress.failed.load(Ordering::Relaxed);

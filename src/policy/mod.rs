@@ -3,7 +3,9 @@
 //! Each policy is its own module behind the [`Policy`] trait; [`registry`] builds one from a
 //! name and parameters for every command.
 
+mod adaptive;
 mod crew;
+pub mod external;
 mod high_cover;
 mod hsfp;
 mod lsp;
@@ -20,6 +22,8 @@ mod tour_follower;
 
 use crate::world::{NextActions, Time, WorldView};
 
+pub use adaptive::{AdaptivePolicy, Arm, Learned, Tuning};
+pub use external::ExternalPolicy;
 pub use high_cover::CoverAltitude;
 pub use hsfp::HighSweepFirstPolicy;
 pub use lsp::LowSweepPolicy;
@@ -55,6 +59,13 @@ pub trait Policy {
     fn acts_when_drones_wait(&self) -> bool {
         true
     }
+
+    /// Why the policy cannot go on (an external program crashed, hung or wrote garbage), or
+    /// `None` (the default). The engine asks after every decision and, when there is a
+    /// reason, ends the scenario with it in [`crate::world::Outcome::error`].
+    fn error(&self) -> Option<String> {
+        None
+    }
 }
 
 /// A policy that carries what it learned from one scenario into the next (thesis section 2.3).
@@ -62,6 +73,19 @@ pub trait PersistentPolicy: Policy {
     /// Turns the policy that finished a scenario into the policy for the next one, whose first
     /// WorldView is `next`.
     fn cleanup(&mut self, next: &WorldView<'_>);
+
+    /// What the policy learned, as versioned JSON for a state file (`--save-policy-state`),
+    /// the scenario that just ended included; `None` (the default) for a policy that learns
+    /// nothing.
+    fn state(&self) -> Option<serde_json::Value> {
+        None
+    }
+
+    /// Starts again from a state file's contents (`--policy-state`); the error says why the
+    /// file does not fit.
+    fn restore(&mut self, _state: &serde_json::Value) -> Result<(), String> {
+        Err("this policy learns nothing across scenarios, so it takes no state file".to_string())
+    }
 }
 
 impl<P: Policy + ?Sized> Policy for Box<P> {
@@ -74,6 +98,9 @@ impl<P: Policy + ?Sized> Policy for Box<P> {
     fn acts_when_drones_wait(&self) -> bool {
         (**self).acts_when_drones_wait()
     }
+    fn error(&self) -> Option<String> {
+        (**self).error()
+    }
 }
 
 impl<P: Policy + ?Sized> Policy for &mut P {
@@ -85,5 +112,8 @@ impl<P: Policy + ?Sized> Policy for &mut P {
     }
     fn acts_when_drones_wait(&self) -> bool {
         (**self).acts_when_drones_wait()
+    }
+    fn error(&self) -> Option<String> {
+        (**self).error()
     }
 }

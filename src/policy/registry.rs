@@ -1,15 +1,18 @@
 //! Builds a policy from a name and parameters; every command goes through here.
 
+use std::time::Duration;
+
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use crate::world::rng::{Stream, seeded};
 
+use super::external;
 use super::params::{ParamDoc, Params, PolicyParams};
 use super::{
-    CoverAltitude, HighSweepFirstPolicy, LowSweepPolicy, MultiRobotForestCoverage,
-    MultiRobotSpanningTreeCoverage, OnlineParams, OnlinePolicy, PersistentPolicy, RandomPolicy,
-    ScriptError, ScriptPolicy, SpanningTreeCoverage,
+    AdaptivePolicy, CoverAltitude, ExternalPolicy, HighSweepFirstPolicy, Learned, LowSweepPolicy,
+    MultiRobotForestCoverage, MultiRobotSpanningTreeCoverage, OnlineParams, OnlinePolicy,
+    PersistentPolicy, RandomPolicy, ScriptError, ScriptPolicy, SpanningTreeCoverage, Tuning,
 };
 
 /// A policy named with its parameters, as recorded in a replay (`{"name": …, "params": {…}}`).
@@ -60,6 +63,8 @@ pub enum PolicyError {
     MissingScript,
     #[error("policy 'script': {0}")]
     Script(#[from] ScriptError),
+    #[error("external policy '{command}': {why}")]
+    External { command: String, why: String },
 }
 
 type Builder = fn(&Params<'_>, &PolicyContext) -> Result<Box<dyn PersistentPolicy>, PolicyError>;
@@ -186,6 +191,45 @@ const ENTRIES: &[PolicyEntry] = &[
         },
     },
     PolicyEntry {
+        name: "adaptive",
+        summary: "learns across scenarios (batch --persistent): per Close density of the maps met, a bandit over online, lsp, online with close_percent 30 and 70, and hsfp; starts as online",
+        params: &[
+            ParamDoc {
+                name: "bandwidth",
+                default: "0.1",
+                doc: "how far apart (in Close density) two maps may be for what one taught to count for the other",
+            },
+            ParamDoc {
+                name: "exploration",
+                default: "0.05",
+                doc: "UCB1 exploration weight, as a share of the best mean cost",
+            },
+        ],
+        build: |p, _| {
+            let d = Tuning::default();
+            let number = |name: &str, v: Option<f64>, default: f64, zero: bool| match v {
+                None => Ok(default),
+                Some(v) if v.is_finite() && (v > 0.0 || (zero && v == 0.0)) => Ok(v),
+                Some(v) => Err(PolicyError::BadParam {
+                    policy: "adaptive".to_string(),
+                    param: name.to_string(),
+                    expected: if zero {
+                        "a number of at least 0"
+                    } else {
+                        "a positive number"
+                    }
+                    .to_string(),
+                    got: v.to_string(),
+                }),
+            };
+            let tuning = Tuning {
+                bandwidth: number("bandwidth", p.f64("bandwidth")?, d.bandwidth, false)?,
+                exploration: number("exploration", p.f64("exploration")?, d.exploration, true)?,
+            };
+            Ok(Box::new(AdaptivePolicy::new(Learned::default(), tuning)))
+        },
+    },
+    PolicyEntry {
         name: "script",
         summary: "commands written out in advance, e.g. \"1:Ascend 1:NE 1:Descend\" (for tests and the thesis examples)",
         params: &[ParamDoc {
@@ -292,6 +336,9 @@ pub fn build(
     spec: &PolicySpec,
     ctx: &PolicyContext,
 ) -> Result<Box<dyn PersistentPolicy>, PolicyError> {
+    if let Some(command) = spec.name.strip_prefix(external::PREFIX) {
+        return build_external(command, spec);
+    }
     let entry = ENTRIES
         .iter()
         .find(|e| e.name == spec.name)
@@ -305,4 +352,32 @@ pub fn build(
         })?;
     let params = Params::new(entry.name, entry.params, &spec.params)?;
     (entry.build)(&params, ctx)
+}
+
+/// The parameter of external policies (`cmd:PROGRAM ARGS…`).
+pub const EXTERNAL_TIMEOUT: ParamDoc = ParamDoc {
+    name: "timeout",
+    default: "5",
+    doc: "seconds the program has to answer one decision (--policy-timeout)",
+};
+
+/// Starts the program an external policy names (SPEC section 12).
+fn build_external(
+    command: &str,
+    spec: &PolicySpec,
+) -> Result<Box<dyn PersistentPolicy>, PolicyError> {
+    let params = Params::new("cmd", &[EXTERNAL_TIMEOUT], &spec.params)?;
+    let timeout = match params.f64("timeout")? {
+        None => external::DEFAULT_TIMEOUT,
+        Some(s) if s > 0.0 && s <= 1e6 => Duration::from_secs_f64(s),
+        Some(s) => {
+            return Err(PolicyError::BadParam {
+                policy: "cmd".to_string(),
+                param: "timeout".to_string(),
+                expected: "a number of seconds above 0 and at most 1000000".to_string(),
+                got: s.to_string(),
+            });
+        }
+    };
+    Ok(Box::new(ExternalPolicy::start(command, timeout)?))
 }

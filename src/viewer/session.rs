@@ -379,6 +379,7 @@ impl Live {
             rejected: s.rejected(),
             history: s.history().clone() as MoveHistory,
             failures: s.failures().to_vec(),
+            error: s.error().map(str::to_string),
         };
         (config, outcome)
     }
