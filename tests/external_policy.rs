@@ -94,8 +94,9 @@ impl Programs {
     }
 }
 
-/// `oprc run` on a small thesis map with a short timeout: it must fail with one stderr line
-/// containing `expected`, within `within`.
+/// `oprc run` on a small thesis map with a per-decision timeout of `TIMEOUT` s: it must fail
+/// with one stderr line containing `expected`, within `within`. The timeout leaves room for
+/// python3 to start on a loaded machine; only the program that sleeps waits it out.
 fn assert_run_fails(policy: &str, expected: &str, within: Duration) {
     let clock = Instant::now();
     let env = map("examples/lspIdeal.env");
@@ -107,7 +108,7 @@ fn assert_run_fails(policy: &str, expected: &str, within: Duration) {
         "--drones",
         "2",
         "--policy-timeout",
-        "0.5",
+        TIMEOUT,
     ]);
     let elapsed = clock.elapsed();
     let stderr = String::from_utf8_lossy(&out.stderr);
@@ -121,7 +122,8 @@ fn assert_run_fails(policy: &str, expected: &str, within: Duration) {
     );
 }
 
-const QUICK: Duration = Duration::from_secs(4);
+const TIMEOUT: &str = "3";
+const QUICK: Duration = Duration::from_secs(6);
 
 #[test]
 fn a_program_that_exits_at_once_ends_the_scenario() {
@@ -141,7 +143,7 @@ fn a_program_that_sleeps_forever_times_out_and_is_killed() {
             pid_file.display().to_string()
         ),
     );
-    assert_run_fails(&sleeps, "did not answer within 0.5 s", QUICK);
+    assert_run_fails(&sleeps, "did not answer within 3 s", QUICK);
     let pid = std::fs::read_to_string(&pid_file).expect("the program wrote its pid");
     // Killed and reaped: no process (not even a zombie) by that id.
     assert!(
