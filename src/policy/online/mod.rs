@@ -5,7 +5,8 @@
 //!   estimated work including the travel from the shared start.
 //! - Row by row, a drone scans High or sweeps Low, from the Close density in its recent
 //!   window ([`strategy`]). Close cells it classifies from High join its own list, which it
-//!   covers at the end with a short tour ([`tour`]).
+//!   covers at the end with a short tour (the shared [`nearest_neighbour_tour`] and
+//!   [`improve_open_tour`] over exact ground distances).
 //! - A drone that fails leaves its unfinished rows and Close cells to the live drone whose
 //!   work ends nearest. A drone that runs out of work takes half of the largest remaining
 //!   piece ([`rebalance`]); with nothing worth splitting it covers the nearest cell left.
@@ -30,7 +31,6 @@ mod motion;
 mod rebalance;
 mod strategy;
 mod territory;
-mod tour;
 
 use std::collections::VecDeque;
 
@@ -40,10 +40,10 @@ use crate::world::{
 };
 
 use super::{PersistentPolicy, Policy};
+use crate::planning::{GroundDistance, improve_open_tour, nearest_neighbour_tour, octile};
 use motion::Motion;
 use strategy::{DensityWindow, Mode, Strategy};
 use territory::{Row, balanced_cuts, lane_rows};
-use tour::{octile, short_tour};
 
 /// The tunable parameters of [`OnlinePolicy`] (`--param` names in brackets).
 #[derive(Clone, Copy, Debug)]
@@ -100,6 +100,8 @@ struct Plan {
     agents: Vec<Agent>,
     /// Close and seen cells of every finished row, for windows that have too little.
     team: (u64, u64),
+    /// Ground distances between cells, cached for the tours.
+    distance: GroundDistance,
 }
 
 /// The `online` policy (see the module documentation).
@@ -154,6 +156,7 @@ impl Plan {
             rows,
             agents,
             team: (0, 0),
+            distance: GroundDistance::new(),
         };
         // Drones absent from the first view (a persistent run's earlier failures) leave
         // their pieces to the others.
@@ -275,7 +278,7 @@ impl Plan {
                 }
                 if !agent.toured {
                     let cells: Vec<Position> = agent.close.drain(..).collect();
-                    agent.close = short_tour(at.ground, cells).into();
+                    agent.close = short_tour(info, &mut self.distance, at.ground, &cells).into();
                     agent.toured = true;
                     continue;
                 }
@@ -320,6 +323,27 @@ impl Plan {
         }
         None
     }
+}
+
+/// A short Low tour through `cells` from `from`: nearest neighbour, then 2-opt and Or-opt
+/// over exact ground distances.
+fn short_tour(
+    info: &EnvironmentInfo,
+    distance: &mut GroundDistance,
+    from: Position,
+    cells: &[Position],
+) -> Vec<Position> {
+    let footprint = info.footprint();
+    let mut tour = nearest_neighbour_tour(footprint, from, cells);
+    let lead = tour.first() != Some(&from);
+    if lead {
+        tour.insert(0, from);
+    }
+    improve_open_tour(&mut tour, &mut |a, b| distance.between(footprint, a, b));
+    if lead {
+        tour.remove(0);
+    }
+    tour
 }
 
 fn low(ground: Position) -> DronePosition {

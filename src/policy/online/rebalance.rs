@@ -4,8 +4,8 @@
 
 use crate::world::Position;
 
-use super::tour::octile;
 use super::{Agent, CLOSE_COST, OnlineParams, Plan};
+use crate::planning::octile;
 
 /// Estimated steps of work an agent still has.
 fn remaining(plan: &Plan, agent: &Agent, params: &OnlineParams) -> u64 {

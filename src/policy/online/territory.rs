@@ -4,7 +4,7 @@
 
 use crate::world::{Footprint, Position};
 
-use super::tour::octile;
+use crate::planning::octile;
 
 /// One row of one lane: up to three cells side by side, the unit of territory.
 #[derive(Clone, Debug)]
