@@ -4,7 +4,11 @@
 
 use crate::world::Position;
 
+use super::strategy::Mode;
 use super::{Agent, CLOSE_COST, OnlineParams, Plan};
+
+/// Steps per cell of a row swept Low.
+const LOW_CELL_COST: u64 = 10;
 use crate::planning::octile;
 
 /// Estimated steps of work an agent still has.
@@ -34,15 +38,17 @@ pub(super) fn take_over(
     let Some((v, orphan, _)) = victim else {
         return false;
     };
-    let (thief_agent, victim_agent) = pick_two(&mut plan.agents, thief, v);
-    let n = victim_agent.rows.len();
-    // A live victim keeps the front half (it is working there); an orphan's whole piece
-    // goes when it is small, half of it otherwise so the others can share the rest.
+    let n = plan.agents[v].rows.len();
+    // A live victim keeps the front of its rows (it is working there) and the thief takes a
+    // tail it can finish when the victim finishes the rest, its travel to the tail included;
+    // an orphan's whole piece goes when it is small, half of it otherwise so the others can
+    // share the rest.
     let keep = match (orphan, n) {
         (true, 0..=4) => 0,
         (true, _) => n / 2,
-        (false, _) => n.div_ceil(2),
+        (false, _) => fair_keep(plan, v, at, params),
     };
+    let (thief_agent, victim_agent) = pick_two(&mut plan.agents, thief, v);
     if keep < n {
         let mut taken: Vec<usize> = victim_agent.rows.drain(keep..).collect();
         // Walk the stolen rows from whichever end is nearer.
@@ -62,6 +68,36 @@ pub(super) fn take_over(
     thief_agent.close.extend(victim_agent.close.drain(keep..));
     thief_agent.toured = false;
     true
+}
+
+/// How many of live agent `v`'s rows it keeps so that it and a thief at `at` finish together
+/// (the thief travels to the nearer end of the tail it takes); all of them when taking any
+/// tail would not end the work sooner.
+fn fair_keep(plan: &Plan, v: usize, at: Position, params: &OnlineParams) -> usize {
+    let agent = &plan.agents[v];
+    let rows = &agent.rows;
+    let n = rows.len();
+    // A drone sweeping Low spends a 10-step move per cell.
+    let per_cell = match agent.current {
+        Some((_, Mode::Low)) => LOW_CELL_COST,
+        _ => params.cell_cost,
+    };
+    let cost = |r: usize| per_cell * plan.rows[r].cells.len() as u64;
+    let close = CLOSE_COST * agent.close.len() as u64;
+    let total: u64 = rows.iter().map(|&r| cost(r)).sum::<u64>() + close;
+    let (mut best, mut best_keep) = (total, n);
+    let mut tail = 0;
+    for keep in (1..n).rev() {
+        tail += cost(rows[keep]);
+        let first = plan.rows[rows[keep]].anchor();
+        let last = plan.rows[rows[n - 1]].anchor();
+        let travel = octile(at, first).min(octile(at, last));
+        let span = (total - tail).max(travel + tail);
+        if span < best {
+            (best, best_keep) = (span, keep);
+        }
+    }
+    best_keep
 }
 
 /// Two distinct agents borrowed mutably at once.
