@@ -135,7 +135,7 @@ const ENTRIES: &[PolicyEntry] = &[
             },
             ParamDoc {
                 name: "window",
-                default: "8",
+                default: "16",
                 doc: "rows (of 3 cells) in each drone's density window",
             },
             ParamDoc {
@@ -151,7 +151,7 @@ const ENTRIES: &[PolicyEntry] = &[
             ParamDoc {
                 name: "steal_min",
                 default: "60",
-                doc: "estimated steps of work a busy drone must have left before an idle one takes half",
+                doc: "estimated steps of work a busy drone must have left before an idle one takes a share of it",
             },
         ],
         build: |p, _ctx| {

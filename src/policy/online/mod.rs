@@ -65,7 +65,7 @@ impl Default for OnlineParams {
     fn default() -> OnlineParams {
         OnlineParams {
             close_percent: 50,
-            window: 8,
+            window: 16,
             min_seen: 6,
             cell_cost: 6,
             steal_min: 60,
