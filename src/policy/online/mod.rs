@@ -73,6 +73,10 @@ impl Default for OnlineParams {
     }
 }
 
+/// How near (in steps) a Close cell left by High rows must be for a drone turning to Low to
+/// cover it before its next row.
+const NEAR_CLOSE: u64 = 30;
+
 /// Estimated steps to cover a Close cell of a tour, travel included.
 const CLOSE_COST: u64 = 15;
 
@@ -266,8 +270,35 @@ impl Plan {
                 agent.current = None;
                 continue;
             }
-            if let Some(r) = agent.rows.pop_front() {
+            while agent
+                .close
+                .front()
+                .is_some_and(|&c| info.get(c).is_some_and(PatchInfo::is_fully_observed))
+            {
+                agent.close.pop_front();
+            }
+            if let Some(&r) = agent.rows.front() {
                 let mode = strategy.choose(&agent.window, team);
+                // Turning to Low, first cover the Close cells left by the High rows just
+                // behind: a Low drone is near them now, and would come back for them at the
+                // end (measured on the dense nominal maps, those trips back were most of
+                // the moves that covered nothing).
+                let near = if mode == Mode::Low {
+                    agent
+                        .close
+                        .iter()
+                        .enumerate()
+                        .filter(|&(_, &c)| !info.get(c).is_some_and(PatchInfo::is_fully_observed))
+                        .map(|(i, &c)| (octile(at.ground, c), i))
+                        .filter(|&(d, _)| d <= NEAR_CLOSE)
+                        .min()
+                } else {
+                    None
+                };
+                if let Some((_, i)) = near {
+                    return agent.close.get(i).map(|&c| low(c));
+                }
+                agent.rows.pop_front();
                 agent.current = Some((r, mode));
                 continue;
             }
@@ -284,7 +315,9 @@ impl Plan {
                 }
                 return Some(low(c));
             }
-            return None;
+            if agent.rows.is_empty() {
+                return None;
+            }
         }
     }
 
