@@ -4,28 +4,35 @@
 //!   gaps ([`territory`]); each drone gets a contiguous piece of that walk, balanced by
 //!   estimated work including the travel from the shared start.
 //! - Row by row, a drone scans High or sweeps Low, from the Close density in its recent
-//!   window ([`strategy`]). Close cells it classifies from High join its own list, which it
-//!   covers at the end with a short tour (the shared [`nearest_neighbour_tour`] and
+//!   window ([`strategy`]). Close cells it classifies from High join its own list. When it
+//!   turns to Low it first covers those within 3 cells (it would come back for them at the
+//!   end: on the dense maps those trips were most of the moves that covered nothing); it
+//!   covers the rest at the end with a short tour (the shared [`nearest_neighbour_tour`] and
 //!   [`improve_open_tour`] over exact ground distances).
 //! - A drone that fails leaves its unfinished rows and Close cells to the live drone whose
-//!   work ends nearest. A drone that runs out of work takes half of the largest remaining
-//!   piece ([`rebalance`]); with nothing worth splitting it covers the nearest cell left.
+//!   work ends nearest. A drone that runs out of work takes the tail of the largest remaining
+//!   piece that lets the two finish together, its travel to the tail counted ([`rebalance`]);
+//!   with nothing worth splitting it covers the nearest cell left.
 //!
 //! All state is kept between calls and updated only for drones that wait, so a call costs
 //! little; nothing iterates a hash map and nothing is random.
 //!
-//! Measured on the 99 valid maps of `datasets/oprc_env/nominal` (seed 0, time limit 100000;
-//! mean coverage time, mean ratio to `bound::lower_bound`):
+//! Measured on the 99 valid maps of `datasets/oprc_env/nominal` (time limit 100000; mean
+//! coverage time, mean ratio to `bound::lower_bound`; dropout over seeds 0..8, since with one
+//! seed every map sees the same failure times):
 //!
-//! | drones | dropout 0 | dropout 0.0005 |
+//! | drones | dropout 0 (seed 0) | dropout 0.0005 (seeds 0..8) |
 //! |---|---|---|
-//! | 1 | 11322, 2.46 | 11322, 2.46 (no failure can happen) |
-//! | 3 | 4199, 2.74 | 9859, 6.10 (seed 0 fails two drones by t = 1760 on every map) |
-//! | 8 | 1986, 2.56 | 2444, 3.06 |
+//! | 1 | 11137, 2.31 | 11137, 2.31 (no failure can happen) |
+//! | 3 | 4101, 2.58 | 7257, 4.37 |
+//! | 8 | 1925, 2.50 | 2106, 2.71 |
 //!
 //! Every run completes. The lower bound is weak on sparse maps (it counts a Far cell as an
-//! eighth of an action): with 3 drones the ratio is 3.25 on the 70 sparse maps (mean 3603)
-//! and 1.51 on the 29 dense ones (mean 5637).
+//! eighth of an action): with 3 drones the ratio is 3.06 on the 70 sparse maps (mean 3569)
+//! and 1.44 on the 29 dense ones (mean 5385). On the sparse maps the drones spend about 57 %
+//! of their time at High (4.7 steps per cell revealed: ragged rows, travel) and the rest on
+//! Close tours (about 23 steps per Close cell); covering a Close cell under the High path on
+//! the spot (Descend, Ascend) was tried and made them slower (3577 -> 3805).
 
 mod motion;
 mod rebalance;
