@@ -152,7 +152,7 @@ impl Plan {
             .map(|&end| {
                 let agent = Agent {
                     alive: true,
-                    rows: (begin..end).collect(),
+                    rows: piece_order(&rows, begin..end, start),
                     current: None,
                     close: VecDeque::new(),
                     toured: false,
@@ -384,6 +384,17 @@ fn short_tour(
         tour.remove(0);
     }
     tour
+}
+
+/// The rows `piece` of `rows` in walking order, walked from whichever end is nearer `start`.
+fn piece_order(rows: &[Row], piece: std::ops::Range<usize>, start: Position) -> VecDeque<usize> {
+    let mut order: VecDeque<usize> = piece.collect();
+    if let (Some(&first), Some(&last)) = (order.front(), order.back())
+        && octile(start, rows[last].anchor()) < octile(start, rows[first].anchor())
+    {
+        order.make_contiguous().reverse();
+    }
+    order
 }
 
 fn low(ground: Position) -> DronePosition {

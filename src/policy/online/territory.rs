@@ -152,10 +152,13 @@ pub(super) fn balanced_cuts(
         let mut ends = Vec::with_capacity(drones);
         let mut i = 0;
         while i < rows.len() && ends.len() < drones {
-            let mut span = travel(&rows[i]) + cost(&rows[i]);
+            // A drone walks its piece from whichever end is nearer the start.
+            let to_first = travel(&rows[i]);
+            let mut work = cost(&rows[i]);
             i += 1;
-            while i < rows.len() && span + cost(&rows[i]) <= limit {
-                span += cost(&rows[i]);
+            while i < rows.len() && to_first.min(travel(&rows[i])) + work + cost(&rows[i]) <= limit
+            {
+                work += cost(&rows[i]);
                 i += 1;
             }
             ends.push(i);
