@@ -150,7 +150,7 @@ const ENTRIES: &[PolicyEntry] = &[
             },
             ParamDoc {
                 name: "steal_min",
-                default: "60",
+                default: "150",
                 doc: "estimated steps of work a busy drone must have left before an idle one takes a share of it",
             },
         ],

@@ -75,7 +75,7 @@ impl Default for OnlineParams {
             window: 16,
             min_seen: 6,
             cell_cost: 6,
-            steal_min: 60,
+            steal_min: 150,
         }
     }
 }
