@@ -2,35 +2,43 @@
 //!
 //! - The footprint is cut into 3-wide lanes walked boustrophedon-wise and chained across
 //!   gaps ([`territory`]); each drone gets a contiguous piece of that walk, balanced by
-//!   estimated work including the travel from the shared start.
+//!   estimated work including the travel from the shared start, and walks it from whichever
+//!   end is nearer the start.
 //! - Row by row, a drone scans High or sweeps Low, from the Close density in its recent
-//!   window ([`strategy`]). Close cells it classifies from High join its own list, which it
-//!   covers at the end with a short tour ([`tour`]).
+//!   window ([`strategy`]). Close cells it classifies from High join its own list. When it
+//!   turns to Low it first covers those within 3 cells (it would come back for them at the
+//!   end: on the dense maps those trips were most of the moves that covered nothing); it
+//!   covers the rest at the end with a short tour (the shared [`nearest_neighbour_tour`] and
+//!   [`improve_open_tour`] over exact ground distances).
 //! - A drone that fails leaves its unfinished rows and Close cells to the live drone whose
-//!   work ends nearest. A drone that runs out of work takes half of the largest remaining
-//!   piece ([`rebalance`]); with nothing worth splitting it covers the nearest cell left.
+//!   work ends nearest. A drone that runs out of work takes the tail of the largest remaining
+//!   piece that lets the two finish together, its travel to the tail counted ([`rebalance`]);
+//!   with nothing worth splitting it covers the nearest cell left.
 //!
 //! All state is kept between calls and updated only for drones that wait, so a call costs
 //! little; nothing iterates a hash map and nothing is random.
 //!
-//! Measured on the 99 valid maps of `datasets/oprc_env/nominal` (seed 0, time limit 100000;
-//! mean coverage time, mean ratio to `bound::lower_bound`):
+//! Measured on the 99 valid maps of `datasets/oprc_env/nominal` (time limit 100000; mean
+//! coverage time, mean ratio to `bound::lower_bound`; dropout over seeds 0..8, since with one
+//! seed every map sees the same failure times):
 //!
-//! | drones | dropout 0 | dropout 0.0005 |
+//! | drones | dropout 0 (seed 0) | dropout 0.0005 (seeds 0..8) |
 //! |---|---|---|
-//! | 1 | 11322, 2.46 | 11322, 2.46 (no failure can happen) |
-//! | 3 | 4199, 2.74 | 9859, 6.10 (seed 0 fails two drones by t = 1760 on every map) |
-//! | 8 | 1986, 2.56 | 2444, 3.06 |
+//! | 1 | 11137, 2.31 | 11137, 2.31 (no failure can happen) |
+//! | 3 | 4082, 2.57 | 7234, 4.36 |
+//! | 8 | 1877, 2.44 | 2060, 2.65 |
 //!
 //! Every run completes. The lower bound is weak on sparse maps (it counts a Far cell as an
-//! eighth of an action): with 3 drones the ratio is 3.25 on the 70 sparse maps (mean 3603)
-//! and 1.51 on the 29 dense ones (mean 5637).
+//! eighth of an action): with 3 drones the ratio is 3.04 on the 70 sparse maps (mean 3555)
+//! and 1.43 on the 29 dense ones (mean 5356). On the sparse maps the drones spend about 57 %
+//! of their time at High (4.7 steps per cell revealed: ragged rows, travel) and the rest on
+//! Close tours (about 23 steps per Close cell); covering a Close cell under the High path on
+//! the spot (Descend, Ascend) was tried and made them slower (3577 -> 3805).
 
 mod motion;
 mod rebalance;
 mod strategy;
 mod territory;
-mod tour;
 
 use std::collections::VecDeque;
 
@@ -40,10 +48,10 @@ use crate::world::{
 };
 
 use super::{PersistentPolicy, Policy};
+use crate::planning::{GroundDistance, improve_open_tour, nearest_neighbour_tour, octile};
 use motion::Motion;
 use strategy::{DensityWindow, Mode, Strategy};
 use territory::{Row, balanced_cuts, lane_rows};
-use tour::{octile, short_tour};
 
 /// The tunable parameters of [`OnlinePolicy`] (`--param` names in brackets).
 #[derive(Clone, Copy, Debug)]
@@ -65,13 +73,17 @@ impl Default for OnlineParams {
     fn default() -> OnlineParams {
         OnlineParams {
             close_percent: 50,
-            window: 8,
+            window: 16,
             min_seen: 6,
             cell_cost: 6,
-            steal_min: 60,
+            steal_min: 150,
         }
     }
 }
+
+/// How near (in steps) a Close cell left by High rows must be for a drone turning to Low to
+/// cover it before its next row.
+const NEAR_CLOSE: u64 = 30;
 
 /// Estimated steps to cover a Close cell of a tour, travel included.
 const CLOSE_COST: u64 = 15;
@@ -100,6 +112,8 @@ struct Plan {
     agents: Vec<Agent>,
     /// Close and seen cells of every finished row, for windows that have too little.
     team: (u64, u64),
+    /// Ground distances between cells, cached for the tours.
+    distance: GroundDistance,
 }
 
 /// The `online` policy (see the module documentation).
@@ -139,7 +153,7 @@ impl Plan {
             .map(|&end| {
                 let agent = Agent {
                     alive: true,
-                    rows: (begin..end).collect(),
+                    rows: piece_order(&rows, begin..end, start),
                     current: None,
                     close: VecDeque::new(),
                     toured: false,
@@ -154,6 +168,7 @@ impl Plan {
             rows,
             agents,
             team: (0, 0),
+            distance: GroundDistance::new(),
         };
         // Drones absent from the first view (a persistent run's earlier failures) leave
         // their pieces to the others.
@@ -263,8 +278,35 @@ impl Plan {
                 agent.current = None;
                 continue;
             }
-            if let Some(r) = agent.rows.pop_front() {
+            while agent
+                .close
+                .front()
+                .is_some_and(|&c| info.get(c).is_some_and(PatchInfo::is_fully_observed))
+            {
+                agent.close.pop_front();
+            }
+            if let Some(&r) = agent.rows.front() {
                 let mode = strategy.choose(&agent.window, team);
+                // Turning to Low, first cover the Close cells left by the High rows just
+                // behind: a Low drone is near them now, and would come back for them at the
+                // end (measured on the dense nominal maps, those trips back were most of
+                // the moves that covered nothing).
+                let near = if mode == Mode::Low {
+                    agent
+                        .close
+                        .iter()
+                        .enumerate()
+                        .filter(|&(_, &c)| !info.get(c).is_some_and(PatchInfo::is_fully_observed))
+                        .map(|(i, &c)| (octile(at.ground, c), i))
+                        .filter(|&(d, _)| d <= NEAR_CLOSE)
+                        .min()
+                } else {
+                    None
+                };
+                if let Some((_, i)) = near {
+                    return agent.close.get(i).map(|&c| low(c));
+                }
+                agent.rows.pop_front();
                 agent.current = Some((r, mode));
                 continue;
             }
@@ -275,13 +317,15 @@ impl Plan {
                 }
                 if !agent.toured {
                     let cells: Vec<Position> = agent.close.drain(..).collect();
-                    agent.close = short_tour(at.ground, cells).into();
+                    agent.close = short_tour(info, &mut self.distance, at.ground, &cells).into();
                     agent.toured = true;
                     continue;
                 }
                 return Some(low(c));
             }
-            return None;
+            if agent.rows.is_empty() {
+                return None;
+            }
         }
     }
 
@@ -320,6 +364,38 @@ impl Plan {
         }
         None
     }
+}
+
+/// A short Low tour through `cells` from `from`: nearest neighbour, then 2-opt and Or-opt
+/// over exact ground distances.
+fn short_tour(
+    info: &EnvironmentInfo,
+    distance: &mut GroundDistance,
+    from: Position,
+    cells: &[Position],
+) -> Vec<Position> {
+    let footprint = info.footprint();
+    let mut tour = nearest_neighbour_tour(footprint, from, cells);
+    let lead = tour.first() != Some(&from);
+    if lead {
+        tour.insert(0, from);
+    }
+    improve_open_tour(&mut tour, &mut |a, b| distance.between(footprint, a, b));
+    if lead {
+        tour.remove(0);
+    }
+    tour
+}
+
+/// The rows `piece` of `rows` in walking order, walked from whichever end is nearer `start`.
+fn piece_order(rows: &[Row], piece: std::ops::Range<usize>, start: Position) -> VecDeque<usize> {
+    let mut order: VecDeque<usize> = piece.collect();
+    if let (Some(&first), Some(&last)) = (order.front(), order.back())
+        && octile(start, rows[last].anchor()) < octile(start, rows[first].anchor())
+    {
+        order.make_contiguous().reverse();
+    }
+    order
 }
 
 fn low(ground: Position) -> DronePosition {
