@@ -333,6 +333,24 @@ pub fn walk_time(footprint: &Footprint, from: Position, targets: &[Position]) ->
     time
 }
 
+/// The edges of `forest` as segments between block centres, each block's centre named by the
+/// south-west corner of its north-east sub-cell (see `policy::Annotation::Edges`), parents
+/// before children in block order.
+pub fn tree_edges(grid: &BlockGrid, forest: &BlockForest) -> Vec<(Position, Position)> {
+    let centre = |b: usize| grid.sub_cell(b, 2);
+    forest
+        .children
+        .iter()
+        .enumerate()
+        .flat_map(|(parent, children)| {
+            children
+                .iter()
+                .flatten()
+                .map(move |&child| (centre(parent), centre(child)))
+        })
+        .collect()
+}
+
 /// The STC loop of `footprint` from `start` (its first cell), with the block alignment that
 /// makes a single drone's walk of it shortest, and that alignment's grid and tree.
 pub fn best_loop(

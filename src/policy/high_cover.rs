@@ -33,7 +33,7 @@ impl CoverAltitude {
 
 /// Splits the coverage of a footprint among `k` drones starting at one cell: one list of cells
 /// per drone, the start cell left out (it is covered at deployment).
-pub(crate) type Split = dyn Fn(&Footprint, Position, usize) -> Vec<Vec<Position>>;
+pub(crate) type Split<'a> = dyn Fn(&Footprint, Position, usize) -> Vec<Vec<Position>> + 'a;
 
 /// The positions each of `k` drones flies to, in order, to cover `footprint` from `start`
 /// at `altitude`, with `split` sharing out the cells of the (fine or coarse) map. `whole`:
@@ -44,7 +44,7 @@ pub(crate) fn plan_targets(
     start: Position,
     k: usize,
     altitude: CoverAltitude,
-    split: &Split,
+    split: &Split<'_>,
     whole: bool,
 ) -> Vec<Vec<DronePosition>> {
     if altitude == CoverAltitude::Low {

@@ -30,7 +30,7 @@ use crate::world::{
 };
 
 use super::crew::{Leg, newly_failed};
-use super::{PersistentPolicy, Policy};
+use super::{Annotation, PersistentPolicy, Policy};
 
 /// Width of a High lane: a High drone sees a 3×3 block.
 const LANE: u32 = 3;
@@ -638,6 +638,43 @@ impl Policy for HighSweepFirstPolicy {
             }
         }
         actions
+    }
+
+    /// Each operational drone's territory still to sweep at High, then its Low tour still to
+    /// fly (as a path).
+    fn annotations(&self) -> Vec<Annotation> {
+        let Some(plan) = &self.plan else {
+            return Vec::new();
+        };
+        let mut items = Vec::new();
+        for s in plan.crew.iter().filter(|s| s.operational) {
+            let mut territory = Vec::new();
+            let mut tour = Vec::new();
+            for job in &s.jobs {
+                match job {
+                    Job::Sweep { cursor, end, .. } => {
+                        territory
+                            .extend_from_slice(plan.order.get(*cursor..*end).unwrap_or_default());
+                    }
+                    Job::Tour { cells, next } => {
+                        tour.extend_from_slice(cells.get(*next..).unwrap_or_default());
+                    }
+                }
+            }
+            if !territory.is_empty() {
+                items.push(Annotation::Territory {
+                    drone: s.drone,
+                    cells: territory,
+                });
+            }
+            if !tour.is_empty() {
+                items.push(Annotation::Path {
+                    drone: s.drone,
+                    cells: tour,
+                });
+            }
+        }
+        items
     }
 }
 

@@ -24,7 +24,7 @@ use crate::world::{
 };
 
 use super::crew::{Leg, newly_failed};
-use super::{PersistentPolicy, Policy};
+use super::{Annotation, PersistentPolicy, Policy};
 
 /// A steal must promise to finish at least this much sooner, so drones do not trade cells
 /// back and forth over estimates.
@@ -324,6 +324,26 @@ impl Policy for LowSweepPolicy {
             }
         }
         actions
+    }
+
+    /// Each operational drone's territory: the cells of the sweep order it has still to
+    /// sweep (some may have been seen by others since).
+    fn annotations(&self) -> Vec<Annotation> {
+        let Some(plan) = &self.plan else {
+            return Vec::new();
+        };
+        plan.crew
+            .iter()
+            .filter(|s| s.operational && !s.pieces.is_empty())
+            .map(|s| Annotation::Territory {
+                drone: s.drone,
+                cells: s
+                    .pieces
+                    .iter()
+                    .flat_map(|r| plan.order[r.clone()].iter().copied())
+                    .collect(),
+            })
+            .collect()
     }
 }
 

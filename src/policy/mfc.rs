@@ -15,14 +15,18 @@
 //! at Low what is left (see `high_cover.rs`).
 
 use crate::planning::DistanceField;
-use crate::planning::spanning_tree::{BlockForest, BlockGrid, best_loop, circumnavigate};
+use std::cell::RefCell;
+
+use crate::planning::spanning_tree::{
+    BlockForest, BlockGrid, best_loop, circumnavigate, tree_edges,
+};
 use crate::world::{
     Altitude, Drone, DronePosition, Footprint, NextActions, Position, Time, WorldView,
 };
 
 use super::high_cover::{CoverAltitude, plan_targets};
 use super::tour_follower::TourFollower;
-use super::{PersistentPolicy, Policy};
+use super::{Annotation, PersistentPolicy, Policy};
 
 /// MFC-style forest coverage; see the module documentation.
 #[derive(Clone, Debug)]
@@ -51,27 +55,32 @@ impl MultiRobotForestCoverage {
             .first()
             .map_or(footprint.default_start(), |(_, s)| s.position().ground);
         let drones: Vec<Drone> = view.ensemble.iter().map(|&(d, _)| d).collect();
-        let shares = plan_targets(
-            footprint,
-            start,
-            drones.len(),
-            self.altitude,
-            &forest_tours,
-            false,
-        );
-        TourFollower::new(
+        let edges = RefCell::new(Vec::new());
+        let split = |f: &Footprint, s: Position, k: usize| forest_tours(f, s, k, &edges);
+        let shares = plan_targets(footprint, start, drones.len(), self.altitude, &split, false);
+        let follower = TourFollower::new(
             drones.into_iter().zip(shares).collect(),
             start,
             true,
             self.rebalance,
-        )
+        );
+        // At High the forest is over the coarse map's cells: not drawn.
+        match self.altitude {
+            CoverAltitude::Low => follower.with_edges(edges.into_inner()),
+            CoverAltitude::High => follower,
+        }
     }
 }
 
 /// The circumnavigation of each of at most `k` subtrees cut from the `stc` spanning tree, the
 /// piece holding the start first and flown from the start cell, the others each from their
-/// root's cell nearest the start.
-pub(crate) fn forest_tours(footprint: &Footprint, start: Position, k: usize) -> Vec<Vec<Position>> {
+/// root's cell nearest the start. The forest's edges go to `edges`.
+pub(crate) fn forest_tours(
+    footprint: &Footprint,
+    start: Position,
+    k: usize,
+    edges: &RefCell<Vec<(Position, Position)>>,
+) -> Vec<Vec<Position>> {
     let (_, grid, tree) = best_loop(footprint, start);
     let root = grid.block_of(start);
     let low = |ground| DronePosition {
@@ -116,6 +125,7 @@ pub(crate) fn forest_tours(footprint: &Footprint, start: Position, k: usize) -> 
     for &(parent, side) in &cuts {
         forest.children[parent][side] = None;
     }
+    *edges.borrow_mut() = tree_edges(&grid, &forest);
     let mut tours = vec![
         circumnavigate(footprint, &grid, &forest, root, grid.sub_index(start))
             .into_iter()
@@ -185,6 +195,13 @@ impl Policy for MultiRobotForestCoverage {
         self.follower
             .as_mut()
             .map_or_else(NextActions::new, |f| f.next_move(view))
+    }
+
+    /// The forest (at Low) and each drone's remaining tour.
+    fn annotations(&self) -> Vec<Annotation> {
+        self.follower
+            .as_ref()
+            .map_or_else(Vec::new, TourFollower::annotations)
     }
 }
 

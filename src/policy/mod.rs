@@ -3,6 +3,7 @@
 //! Each policy is its own module behind the [`Policy`] trait; [`registry`] builds one from a
 //! name and parameters for every command.
 
+mod annotation;
 mod crew;
 mod high_cover;
 mod hsfp;
@@ -20,6 +21,7 @@ mod tour_follower;
 
 use crate::world::{NextActions, Time, WorldView};
 
+pub use annotation::Annotation;
 pub use high_cover::CoverAltitude;
 pub use hsfp::HighSweepFirstPolicy;
 pub use lsp::LowSweepPolicy;
@@ -55,6 +57,12 @@ pub trait Policy {
     fn acts_when_drones_wait(&self) -> bool {
         true
     }
+
+    /// What the policy plans now, for drawing (none by default). Asked only by viewers and
+    /// recorders, between steps; never by the rules.
+    fn annotations(&self) -> Vec<Annotation> {
+        Vec::new()
+    }
 }
 
 /// A policy that carries what it learned from one scenario into the next (thesis section 2.3).
@@ -74,6 +82,9 @@ impl<P: Policy + ?Sized> Policy for Box<P> {
     fn acts_when_drones_wait(&self) -> bool {
         (**self).acts_when_drones_wait()
     }
+    fn annotations(&self) -> Vec<Annotation> {
+        (**self).annotations()
+    }
 }
 
 impl<P: Policy + ?Sized> Policy for &mut P {
@@ -85,5 +96,8 @@ impl<P: Policy + ?Sized> Policy for &mut P {
     }
     fn acts_when_drones_wait(&self) -> bool {
         (**self).acts_when_drones_wait()
+    }
+    fn annotations(&self) -> Vec<Annotation> {
+        (**self).annotations()
     }
 }

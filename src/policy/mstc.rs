@@ -12,14 +12,16 @@
 //! at Low what is left (see `high_cover.rs`).
 
 use crate::planning::DistanceField;
-use crate::planning::spanning_tree::{best_loop, ground_time};
+use std::cell::RefCell;
+
+use crate::planning::spanning_tree::{best_loop, ground_time, tree_edges};
 use crate::world::{
     Altitude, Drone, DronePosition, Footprint, NextActions, Position, Time, WorldView,
 };
 
 use super::high_cover::{CoverAltitude, plan_targets};
 use super::tour_follower::TourFollower;
-use super::{PersistentPolicy, Policy};
+use super::{Annotation, PersistentPolicy, Policy};
 
 /// MSTC with balanced segments; see the module documentation.
 #[derive(Clone, Debug)]
@@ -48,22 +50,28 @@ impl MultiRobotSpanningTreeCoverage {
             .first()
             .map_or(footprint.default_start(), |(_, s)| s.position().ground);
         let drones: Vec<Drone> = view.ensemble.iter().map(|&(d, _)| d).collect();
-        let shares = plan_targets(
-            footprint,
-            start,
-            drones.len(),
-            self.altitude,
-            &loop_segments,
-            false,
-        );
+        let edges = RefCell::new(Vec::new());
+        let split = |f: &Footprint, s: Position, k: usize| loop_segments(f, s, k, &edges);
+        let shares = plan_targets(footprint, start, drones.len(), self.altitude, &split, false);
         let assignments = drones.into_iter().zip(shares).collect();
-        TourFollower::new(assignments, start, true, self.rebalance)
+        let follower = TourFollower::new(assignments, start, true, self.rebalance);
+        // At High the tree is over the coarse map's cells: not drawn.
+        match self.altitude {
+            CoverAltitude::Low => follower.with_edges(edges.into_inner()),
+            CoverAltitude::High => follower,
+        }
     }
 }
 
-/// The STC loop from `start` cut into `k` balanced segments.
-fn loop_segments(footprint: &Footprint, start: Position, k: usize) -> Vec<Vec<Position>> {
-    let (tour, _, _) = best_loop(footprint, start);
+/// The STC loop from `start` cut into `k` balanced segments; the tree's edges go to `edges`.
+fn loop_segments(
+    footprint: &Footprint,
+    start: Position,
+    k: usize,
+    edges: &RefCell<Vec<(Position, Position)>>,
+) -> Vec<Vec<Position>> {
+    let (tour, grid, tree) = best_loop(footprint, start);
+    *edges.borrow_mut() = tree_edges(&grid, &tree);
     balanced_segments(footprint, start, &tour[1..], k)
 }
 
@@ -150,6 +158,13 @@ impl Policy for MultiRobotSpanningTreeCoverage {
         self.follower
             .as_mut()
             .map_or_else(NextActions::new, |f| f.next_move(view))
+    }
+
+    /// The spanning tree (at Low) and each drone's remaining tour.
+    fn annotations(&self) -> Vec<Annotation> {
+        self.follower
+            .as_ref()
+            .map_or_else(Vec::new, TourFollower::annotations)
     }
 }
 

@@ -17,12 +17,14 @@
 //! `--param altitude=high` runs the same coverage over 3×3 squares at High and then visits
 //! at Low what is left (see `high_cover.rs`).
 
-use crate::planning::spanning_tree::best_loop;
+use std::cell::RefCell;
+
+use crate::planning::spanning_tree::{best_loop, tree_edges};
 use crate::world::{Footprint, NextActions, Position, WorldView};
 
 use super::high_cover::{CoverAltitude, plan_targets};
 use super::tour_follower::TourFollower;
-use super::{PersistentPolicy, Policy};
+use super::{Annotation, PersistentPolicy, Policy};
 
 /// Single-drone STC; see the module documentation for k drones.
 #[derive(Clone, Debug, Default)]
@@ -46,22 +48,36 @@ impl SpanningTreeCoverage {
             .ensemble
             .first()
             .map_or(footprint.default_start(), |(_, s)| s.position().ground);
+        let edges = RefCell::new(Vec::new());
+        let split = |f: &Footprint, s: Position, k: usize| both_ways(f, s, k, &edges);
         let shares = plan_targets(
             footprint,
             start,
             view.ensemble.len(),
             self.altitude,
-            &both_ways,
+            &split,
             true,
         );
         let drones = view.ensemble.iter().map(|&(drone, _)| drone);
-        TourFollower::new(drones.zip(shares).collect(), start, false, false)
+        let follower = TourFollower::new(drones.zip(shares).collect(), start, false, false);
+        // At High the tree is over the coarse map's cells: not drawn.
+        match self.altitude {
+            CoverAltitude::Low => follower.with_edges(edges.into_inner()),
+            CoverAltitude::High => follower,
+        }
     }
 }
 
-/// The whole STC loop for every drone: forward for the first, third, …, backward for the others.
-fn both_ways(footprint: &Footprint, start: Position, k: usize) -> Vec<Vec<Position>> {
-    let (tour, _, _) = best_loop(footprint, start);
+/// The whole STC loop for every drone: forward for the first, third, …, backward for the
+/// others; the tree's edges go to `edges`.
+fn both_ways(
+    footprint: &Footprint,
+    start: Position,
+    k: usize,
+    edges: &RefCell<Vec<(Position, Position)>>,
+) -> Vec<Vec<Position>> {
+    let (tour, grid, tree) = best_loop(footprint, start);
+    *edges.borrow_mut() = tree_edges(&grid, &tree);
     let forward: Vec<Position> = tour.iter().skip(1).copied().collect();
     let backward: Vec<Position> = forward.iter().rev().copied().collect();
     (0..k)
@@ -83,6 +99,13 @@ impl Policy for SpanningTreeCoverage {
         self.follower
             .as_mut()
             .map_or_else(NextActions::new, |f| f.next_move(view))
+    }
+
+    /// The spanning tree (at Low) and each drone's remaining tour.
+    fn annotations(&self) -> Vec<Annotation> {
+        self.follower
+            .as_ref()
+            .map_or_else(Vec::new, TourFollower::annotations)
     }
 }
 

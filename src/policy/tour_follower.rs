@@ -10,6 +10,7 @@
 use std::cmp::Reverse;
 use std::collections::VecDeque;
 
+use super::Annotation;
 use crate::planning::ground_path;
 use crate::world::{
     Action, Altitude, Drone, DronePosition, NextActions, PatchInfo, Position, Time, VerticalDir,
@@ -38,6 +39,8 @@ pub(crate) struct TourFollower {
     takeover: bool,
     /// Whether a drone left without targets takes the far end of the longest queue.
     rebalance: bool,
+    /// The spanning-tree edges the targets came from, for drawing only.
+    edges: Vec<(Position, Position)>,
 }
 
 /// Octile distance between the ground cells: the time of a shortest path when nothing is in
@@ -115,7 +118,34 @@ impl TourFollower {
             legs,
             takeover,
             rebalance,
+            edges: Vec::new(),
         }
+    }
+
+    /// The same follower, showing `edges` (corner to corner) among its annotations.
+    pub(crate) fn with_edges(mut self, edges: Vec<(Position, Position)>) -> TourFollower {
+        self.edges = edges;
+        self
+    }
+
+    /// The tree edges (when known), then each operational drone's remaining tour from where
+    /// it was last seen (targets already covered but not yet dropped included: they are
+    /// dropped when the drone next waits).
+    pub(crate) fn annotations(&self) -> Vec<Annotation> {
+        let edges = (!self.edges.is_empty()).then(|| Annotation::Edges {
+            pairs: self.edges.clone(),
+        });
+        let paths = self
+            .legs
+            .iter()
+            .filter(|l| l.alive && !l.targets.is_empty())
+            .map(|l| Annotation::Path {
+                drone: l.drone,
+                cells: std::iter::once(l.at)
+                    .chain(l.targets.iter().map(|t| t.ground))
+                    .collect(),
+            });
+        edges.into_iter().chain(paths).collect()
     }
 
     /// The commands for the waiting drones of `view`, after handing over the targets of
