@@ -50,6 +50,9 @@ pub struct ExportArgs {
     /// Playback speed in time steps per second: a frame every speed/fps steps.
     #[arg(long, value_name = "S", value_parser = parse_positive)]
     speed: Option<f64>,
+    /// Draw the policy annotations recorded in the replay (`oprc run --annotations`).
+    #[arg(long)]
+    annotations: bool,
     /// Who draws: `cpu` (no display needed) or `gl` (macroquad offscreen; needs a display).
     #[arg(long, value_enum, default_value_t = Renderer::Cpu)]
     renderer: Renderer,
@@ -113,13 +116,17 @@ pub fn run(args: ExportArgs) -> anyhow::Result<i32> {
         .with_context(|| format!("cannot create folder {}", args.out.display()))?;
     let digits = end.to_string().len().max(6);
     let layout = Layout::new(args.width, args.height);
+    let options = SceneOptions {
+        annotations: args.annotations,
+        ..SceneOptions::default()
+    };
     let mut gif = match &args.gif {
         Some(path) => Some(GifWriter::create(path, &layout, args.fps)?),
         None => None,
     };
 
     if args.renderer == Renderer::Gl {
-        return run_gl(&args, timeline, times, digits, layout, every);
+        return run_gl(&args, timeline, times, digits, layout, every, options);
     }
     let progress = ProgressBar::new(times.len() as u64);
     progress.set_style(
@@ -132,7 +139,7 @@ pub fn run(args: ExportArgs) -> anyhow::Result<i32> {
         let drawn: Vec<anyhow::Result<Option<gif::Frame<'static>>>> = frames
             .par_iter()
             .map_init(CpuRenderer::new, |renderer, frame| {
-                let scene = Scene::of(frame, &layout, &SceneOptions::default());
+                let scene = Scene::of(frame, &layout, &options);
                 let image = renderer.render(&scene);
                 let path = args.out.join(frame_name(frame.time, digits));
                 write_atomically(&path, &encode_png(&image))
@@ -173,13 +180,14 @@ fn run_gl(
     digits: usize,
     layout: Layout,
     every: Time,
+    options: SceneOptions,
 ) -> anyhow::Result<i32> {
     if args.gif.is_some() {
         bail!("--gif needs the CPU renderer; leave out --renderer gl");
     }
     #[cfg(not(feature = "viewer"))]
     {
-        let _ = (timeline, times, digits, layout, every);
+        let _ = (timeline, times, digits, layout, every, options);
         bail!(
             "this oprc was built without the viewer (cargo feature `viewer`), so --renderer gl is not available; use --renderer cpu"
         )
@@ -197,7 +205,7 @@ fn run_gl(
             move |i| {
                 let t = *scene_times.get(i)?;
                 let frame = timeline.frame_at(t);
-                Some(Scene::of(&frame, &layout, &SceneOptions::default()))
+                Some(Scene::of(&frame, &layout, &options))
             },
             move |i, image| {
                 let path = out.join(frame_name(times[i], digits));

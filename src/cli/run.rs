@@ -9,7 +9,7 @@ use clap::Args;
 
 use crate::bound::lower_bound;
 use crate::formats::env_file;
-use crate::formats::replay::{self, Replay};
+use crate::formats::replay::{self, AnnotationRecorder, Replay};
 use crate::formats::result_line::ResultLine;
 use crate::policy::{PolicyContext, PolicySpec, build, parse_param};
 use crate::world::{
@@ -55,6 +55,10 @@ pub struct RunArgs {
     /// Write the replay to this file.
     #[arg(long, value_name = "FILE")]
     replay: Option<PathBuf>,
+    /// Record the policy's annotations (planned paths, territories, tree edges) in the replay,
+    /// for `oprc view` and `oprc export --annotations`; makes the file larger.
+    #[arg(long, requires = "replay")]
+    annotations: bool,
     /// Print one JSON result object (a batch result line).
     #[arg(long)]
     json: bool,
@@ -142,7 +146,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<i32> {
             seed: args.seed,
         },
     )?;
-    let scenario = Scenario::new(Arc::clone(&env), policy, &config).map_err(|e| match e {
+    let mut scenario = Scenario::new(Arc::clone(&env), policy, &config).map_err(|e| match e {
         ScenarioError::Environment(_) => {
             anyhow::Error::from(e).context(format!("environment file {}", args.env.display()))
         }
@@ -150,11 +154,21 @@ pub fn run(args: RunArgs) -> anyhow::Result<i32> {
     })?;
     let start = scenario.world().ensemble()[0].1.position().ground;
     let clock = Instant::now();
+    // Annotations are asked for between steps, after each decision; the rules never see them.
+    let mut annotations = AnnotationRecorder::default();
+    if args.annotations {
+        while !scenario.is_over() {
+            let t = scenario.time();
+            scenario.advance();
+            annotations.observe(t, scenario.policy().annotations());
+        }
+    }
     let (outcome, _) = scenario.run();
     let wall_ms = clock.elapsed().as_secs_f64() * 1e3;
 
     if let Some(path) = &args.replay {
-        let recorded = Replay::record(&env, &config, spec.clone(), &outcome);
+        let mut recorded = Replay::record(&env, &config, spec.clone(), &outcome);
+        recorded.annotations = annotations.into_entries();
         replay::write(path, &recorded)
             .with_context(|| format!("cannot write replay {}", path.display()))?;
     }

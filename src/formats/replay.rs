@@ -11,7 +11,9 @@ use thiserror::Error;
 
 use super::atomic::write_atomically;
 use super::env_file::{self, EnvFileError};
-use crate::policy::{HistoryPlayback, PolicyContext, PolicyError, PolicySpec, build};
+use crate::policy::{
+    Annotation, HistoryPlayback, PolicyContext, PolicyError, PolicySpec, build,
+};
 use crate::world::{
     Environment, Failure, MAX_DRONES, MAX_TIME_LIMIT, MoveHistory, Outcome, Position, Scenario,
     ScenarioConfig, ScenarioError, Stepping, Time,
@@ -43,6 +45,120 @@ pub struct Replay {
     /// Counts for reports; checked by `verify` when present.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stats: Option<ReplayStats>,
+    /// The policy's annotations, for drawing only (`oprc run --annotations`): each entry is
+    /// in force from its time until the next one. Empty when not recorded. In the file an
+    /// entry names the items it carries over unchanged from the one before (see
+    /// [`annotation_delta`]).
+    #[serde(
+        default,
+        skip_serializing_if = "Vec::is_empty",
+        with = "annotation_delta"
+    )]
+    pub annotations: Vec<AnnotationEntry>,
+}
+
+/// The policy's annotations after its decision at time `t` (a replay extra, SPEC 6).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct AnnotationEntry {
+    pub t: Time,
+    pub items: Vec<Annotation>,
+}
+
+/// How annotations are written: most decisions change one drone's path and nothing else, so
+/// an item still in force from the entry before is written as its index there.
+/// `{"t": 14, "items": [0, {"kind": "Path", …}, 2]}` is item 0 of the entry before, a new
+/// path, then item 2 of the entry before.
+pub mod annotation_delta {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    use super::AnnotationEntry;
+    use crate::policy::Annotation;
+    use crate::world::Time;
+
+    #[derive(Serialize, Deserialize)]
+    #[serde(untagged)]
+    enum Slot {
+        Kept(usize),
+        New(Annotation),
+    }
+
+    #[derive(Serialize, Deserialize)]
+    struct Written {
+        t: Time,
+        items: Vec<Slot>,
+    }
+
+    pub fn serialize<S: Serializer>(entries: &[AnnotationEntry], s: S) -> Result<S::Ok, S::Error> {
+        let mut previous: &[Annotation] = &[];
+        let written: Vec<Written> = entries
+            .iter()
+            .map(|e| {
+                let items = e
+                    .items
+                    .iter()
+                    .map(|item| match previous.iter().position(|p| p == item) {
+                        Some(i) => Slot::Kept(i),
+                        None => Slot::New(item.clone()),
+                    })
+                    .collect();
+                previous = &e.items;
+                Written { t: e.t, items }
+            })
+            .collect();
+        written.serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<AnnotationEntry>, D::Error> {
+        let written = Vec::<Written>::deserialize(d)?;
+        let mut entries: Vec<AnnotationEntry> = Vec::with_capacity(written.len());
+        for w in written {
+            let previous = entries.last().map_or(&[][..], |e| &e.items[..]);
+            let items = w
+                .items
+                .into_iter()
+                .map(|slot| match slot {
+                    Slot::New(item) => Ok(item),
+                    Slot::Kept(i) => previous.get(i).cloned().ok_or_else(|| {
+                        serde::de::Error::custom(format!(
+                            "the entry at t = {} keeps item {i}, but the entry before has {}",
+                            w.t,
+                            previous.len()
+                        ))
+                    }),
+                })
+                .collect::<Result<_, D::Error>>()?;
+            entries.push(AnnotationEntry { t: w.t, items });
+        }
+        Ok(entries)
+    }
+}
+
+/// Collects a run's annotations as [`AnnotationEntry`] values, keeping a new entry only when
+/// the annotations changed.
+#[derive(Clone, Debug, Default)]
+pub struct AnnotationRecorder {
+    entries: Vec<AnnotationEntry>,
+}
+
+impl AnnotationRecorder {
+    /// Notes the policy's annotations after its decision at `t` (times never decreasing); a
+    /// second look at the same time replaces the first.
+    pub fn observe(&mut self, t: Time, items: Vec<Annotation>) {
+        if self.entries.last().is_some_and(|e| e.t == t) {
+            self.entries.pop();
+        }
+        let last = self.entries.last().map_or(&[][..], |e| &e.items[..]);
+        if items != last {
+            self.entries.push(AnnotationEntry { t, items });
+        }
+    }
+    /// The entries so far.
+    pub fn entries(&self) -> &[AnnotationEntry] {
+        &self.entries
+    }
+    pub fn into_entries(self) -> Vec<AnnotationEntry> {
+        self.entries
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -129,6 +245,7 @@ impl Replay {
                 decisions: outcome.decisions,
                 rejected: outcome.rejected,
             }),
+            annotations: Vec::new(),
         }
     }
 
@@ -268,6 +385,16 @@ impl Replay {
                     "field failures[{i}]: time {} comes before {}",
                     f.t,
                     self.failures[i - 1].t
+                ));
+            }
+        }
+        for (i, pair) in self.annotations.windows(2).enumerate() {
+            if pair[1].t <= pair[0].t {
+                return invalid(format!(
+                    "field annotations[{}]: time {} does not come after {}",
+                    i + 1,
+                    pair[1].t,
+                    pair[0].t
                 ));
             }
         }

@@ -11,7 +11,7 @@ use std::cmp::Reverse;
 use std::collections::VecDeque;
 
 use super::Annotation;
-use crate::planning::ground_path;
+use crate::planning::{chebyshev, ground_path};
 use crate::world::{
     Action, Altitude, Drone, DronePosition, NextActions, PatchInfo, Position, Time, VerticalDir,
     WorldView,
@@ -128,9 +128,11 @@ impl TourFollower {
         self
     }
 
-    /// The tree edges (when known), then each operational drone's remaining tour from where
-    /// it was last seen (targets already covered but not yet dropped included: they are
-    /// dropped when the drone next waits).
+    /// The tree edges (when known), then each operational drone's remaining tour (targets
+    /// already covered but not yet dropped included: they are dropped when the drone next
+    /// waits), from where the drone was last seen when that is beside the first target. A
+    /// drone still flying to a far first target gets no straight line across the map: its
+    /// route there is not a straight line.
     pub(crate) fn annotations(&self) -> Vec<Annotation> {
         let edges = (!self.edges.is_empty()).then(|| Annotation::Edges {
             pairs: self.edges.clone(),
@@ -141,7 +143,12 @@ impl TourFollower {
             .filter(|l| l.alive && !l.targets.is_empty())
             .map(|l| Annotation::Path {
                 drone: l.drone,
-                cells: std::iter::once(l.at)
+                cells: l
+                    .targets
+                    .front()
+                    .filter(|t| chebyshev(l.at, t.ground) <= 1)
+                    .map(|_| l.at)
+                    .into_iter()
                     .chain(l.targets.iter().map(|t| t.ground))
                     .collect(),
             });

@@ -6,6 +6,7 @@
 
 use std::sync::Arc;
 
+use crate::policy::Annotation;
 use crate::world::{
     Action, Altitude, DetailReq, Drone, DronePosition, DroneStatus, Environment, EnvironmentInfo,
     Failure, PatchInfo, Time, WorldState,
@@ -28,6 +29,8 @@ pub struct Frame {
     pub coverage: Coverage,
     /// Commands that started an action up to this time.
     pub decisions: u64,
+    /// The policy's annotations in force at this time (none when not recorded).
+    pub annotations: Arc<Vec<Annotation>>,
 }
 
 /// An operational drone in a frame.
@@ -179,6 +182,7 @@ impl Frame {
                 .collect(),
             coverage,
             decisions,
+            annotations: Arc::default(),
             env,
             info,
         }

@@ -6,6 +6,7 @@
 //! Pixel coordinates: x grows right, y grows down, (0, 0) is the top-left corner of the
 //! image. Map y grows North, so it is flipped here and nowhere else.
 
+use crate::policy::Annotation;
 use crate::world::{DetailReq, Drone, Grid, Patch, PatchInfo, Position};
 
 use super::frame::{DroneFrame, Frame};
@@ -60,6 +61,28 @@ pub mod palette {
     pub const FAILED_MARK: Color = Color::rgb(140, 0, 0);
     /// Timer, labels and drone ids.
     pub const TEXT: Color = Color::rgb(0, 0, 0);
+    /// Policy annotations: spanning-tree edges (thin and dark: they run along the white gaps
+    /// between cells, where anything lighter vanishes).
+    pub const ANNOTATION_EDGE: Color = Color::rgb(20, 20, 20);
+    /// Opacity of a territory's tint over the knowledge map.
+    pub const TERRITORY_ALPHA: u8 = 90;
+    /// One colour per drone for annotations, cycled by id: strong hues that read on the
+    /// green, red and grey cells (none of them those cells' own colours).
+    pub const DRONE_COLORS: [Color; 8] = [
+        Color::rgb(20, 90, 230),
+        Color::rgb(250, 170, 0),
+        Color::rgb(170, 30, 200),
+        Color::rgb(0, 200, 220),
+        Color::rgb(255, 240, 40),
+        Color::rgb(240, 60, 160),
+        Color::rgb(10, 60, 40),
+        Color::rgb(255, 255, 255),
+    ];
+
+    /// The annotation colour of drone `id` (ids from 1).
+    pub fn drone_color(id: crate::world::Drone) -> Color {
+        DRONE_COLORS[(id.0.max(1) as usize - 1) % DRONE_COLORS.len()]
+    }
 }
 
 /// A point in pixels.
@@ -278,6 +301,8 @@ pub struct SceneOptions {
     pub selected: Option<Drone>,
     /// Draw each drone's id beside it.
     pub drone_ids: bool,
+    /// Draw the frame's policy annotations on the knowledge map.
+    pub annotations: bool,
 }
 
 impl Default for SceneOptions {
@@ -286,6 +311,7 @@ impl Default for SceneOptions {
             sub_step: 0.0,
             selected: None,
             drone_ids: true,
+            annotations: false,
         }
     }
 }
@@ -342,6 +368,9 @@ impl Scene {
         }
         for (pos, info) in frame.info.cells() {
             scene.knowledge_cell(&known, pos, info);
+        }
+        if options.annotations {
+            scene.annotations(&known, &frame.annotations);
         }
         for failed in &frame.failed {
             let (x, y) = (failed.at.ground.0 as f32, failed.at.ground.1 as f32);
@@ -510,6 +539,38 @@ impl Scene {
                 Point::new((view.x + view.w).round(), (view.y - size * 0.6).round()),
                 size,
             );
+        }
+    }
+
+    /// Territories under the edges under the paths, so the thin lines stay visible.
+    fn annotations(&mut self, map: &MapArea, items: &[Annotation]) {
+        for item in items {
+            if let Annotation::Territory { drone, cells } = item {
+                let Color { r, g, b, .. } = palette::drone_color(*drone);
+                let tint = Color::rgba(r, g, b, palette::TERRITORY_ALPHA);
+                for &cell in cells {
+                    self.rect(map.cell_rect(cell), tint);
+                }
+            }
+        }
+        for item in items {
+            if let Annotation::Edges { pairs } = item {
+                let width = (map.cell * 0.12).max(1.5);
+                let corner = |(x, y): Position| map.to_pixel(x as f32 - 0.5, y as f32 - 0.5);
+                for &(a, b) in pairs {
+                    self.line(corner(a), corner(b), width, palette::ANNOTATION_EDGE);
+                }
+            }
+        }
+        for item in items {
+            if let Annotation::Path { drone, cells } = item {
+                let width = (map.cell * 0.15).max(1.5);
+                let color = palette::drone_color(*drone);
+                let centre = |(x, y): Position| map.to_pixel(x as f32, y as f32);
+                for pair in cells.windows(2) {
+                    self.line(centre(pair[0]), centre(pair[1]), width, color);
+                }
+            }
         }
     }
 

@@ -3,7 +3,8 @@
 
 use std::sync::Arc;
 
-use crate::formats::replay::{Replay, ReplayError};
+use crate::formats::replay::{AnnotationEntry, Replay, ReplayError};
+use crate::policy::Annotation;
 use crate::policy::HistoryPlayback;
 use crate::world::{
     Environment, Failure, MoveHistory, Scenario, ScenarioConfig, Snapshot, Stepping, Time,
@@ -46,6 +47,8 @@ pub struct Timeline {
     /// Every failure that happened, in time order.
     failures: Vec<Failure>,
     events: Vec<Event>,
+    /// The recorded annotations, each in force from its time on.
+    annotations: Vec<(Time, Arc<Vec<Annotation>>)>,
 }
 
 impl Timeline {
@@ -100,7 +103,13 @@ impl Timeline {
         }
         events.sort_unstable();
         let failures = scenario.failures().to_vec();
+        let annotations = replay
+            .annotations
+            .iter()
+            .map(|AnnotationEntry { t, items }| (*t, Arc::new(items.clone())))
+            .collect();
         Ok(Timeline {
+            annotations,
             failures,
             env,
             history,
@@ -162,7 +171,15 @@ impl Timeline {
             s.decisions(),
         );
         frame.apply_failures_due(&self.failures);
+        frame.annotations = self.annotations_at(frame.time);
         frame
+    }
+
+    /// The annotations in force at `t`: the last recorded at or before it.
+    pub fn annotations_at(&self, t: Time) -> Arc<Vec<Annotation>> {
+        let i = self.annotations.partition_point(|(at, _)| *at <= t);
+        i.checked_sub(1)
+            .map_or_else(Arc::default, |i| Arc::clone(&self.annotations[i].1))
     }
 
     /// The frames at each of `times` (any order), each re-simulated from its keyframe.

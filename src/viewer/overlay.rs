@@ -293,7 +293,7 @@ pub fn help_lines(manual: bool) -> Vec<&'static str> {
         "wheel, drag zoom / pan",
         "Tab, click select a drone (trail and action shown)",
         "c          coverage over time (lower bound in red)",
-        "a          policy annotations (none yet)",
+        "a          policy annotations (paths, territories, tree edges)",
         "w          save the session as a replay",
         "h or ?     this help",
     ];

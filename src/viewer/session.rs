@@ -6,7 +6,7 @@ use std::rc::Rc;
 use std::sync::Arc;
 
 use crate::bound::lower_bound;
-use crate::formats::replay::{Replay, ReplayError};
+use crate::formats::replay::{AnnotationRecorder, Replay, ReplayError};
 use crate::policy::{Policy, PolicySpec};
 use crate::render::{Event, EventKind, Frame, Timeline};
 use crate::world::{
@@ -40,6 +40,8 @@ struct Live {
     manual: Option<Rc<RefCell<NextActions>>>,
     /// The frames before now, rebuilt from the history when it is out of date.
     past: Option<Timeline>,
+    /// The policy's annotations after each step, for drawing past frames and saving.
+    annotations: AnnotationRecorder,
 }
 
 enum Source {
@@ -135,6 +137,7 @@ impl Session {
                 scenario,
                 manual,
                 past: None,
+                annotations: AnnotationRecorder::default(),
             })),
             lower_bound: Some(bound),
             live_events: (Time::MAX, Vec::new()),
@@ -265,10 +268,9 @@ impl Session {
                     if blocked {
                         break;
                     }
-                    let next = l.scenario.time() + 1;
-                    l.scenario.advance_to(next);
+                    l.step(Some(l.scenario.time() + 1));
                 } else {
-                    l.scenario.advance_to(t);
+                    l.step(Some(t));
                 }
             }
         }
@@ -281,9 +283,9 @@ impl Session {
         if let Source::Live(l) = &mut self.source
             && l.manual.is_none()
         {
-            l.scenario.advance();
+            l.step(None);
             while !l.scenario.world().any_waiting() && !l.scenario.is_over() {
-                l.scenario.advance();
+                l.step(None);
             }
         }
         self.end()
@@ -305,6 +307,7 @@ impl Session {
                         s.decisions(),
                     );
                     f.apply_failures_due(s.failures());
+                    f.annotations = Arc::new(s.policy().annotations());
                     return f;
                 }
                 l.past(now).frame_at(t)
@@ -360,12 +363,33 @@ impl Session {
         let Source::Live(l) = &self.source else {
             return None;
         };
-        let (config, outcome) = l.outcome();
-        Some(Replay::record(&l.env, &config, l.spec.clone(), &outcome))
+        Some(l.replay())
     }
 }
 
 impl Live {
+    /// Runs one visited step (skipping no further than `cap`, when given), then notes the
+    /// policy's annotations after that step's decision.
+    fn step(&mut self, cap: Option<Time>) {
+        let now = self.scenario.time();
+        match cap {
+            // One visited step at a time: `advance_to` alone would run several decisions
+            // without a look at the annotations between them.
+            Some(cap) => self.scenario.advance_to(cap.min(now + 1)),
+            None => self.scenario.advance(),
+        }
+        self.annotations
+            .observe(now, self.scenario.policy().annotations());
+    }
+
+    /// The session so far as a replay, with its annotations.
+    fn replay(&self) -> Replay {
+        let (config, outcome) = self.outcome();
+        let mut replay = Replay::record(&self.env, &config, self.spec.clone(), &outcome);
+        replay.annotations = self.annotations.entries().to_vec();
+        replay
+    }
+
     fn outcome(&self) -> (ScenarioConfig, Outcome) {
         let s = &self.scenario;
         let mut config = self.config.clone();
@@ -386,8 +410,7 @@ impl Live {
     /// The timeline of the frames up to `now`, rebuilt if the scenario moved on.
     fn past(&mut self, now: Time) -> &Timeline {
         if self.past.as_ref().is_none_or(|p| p.end() != now) {
-            let (config, outcome) = self.outcome();
-            let replay = Replay::record(&self.env, &config, self.spec.clone(), &outcome);
+            let replay = self.replay();
             let timeline = Timeline::new(&replay).expect("a recorded live session re-simulates");
             self.past = Some(timeline);
         }

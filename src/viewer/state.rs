@@ -270,7 +270,13 @@ impl ViewerState {
             Input::ToggleCoverage => self.coverage_plot = !self.coverage_plot,
             Input::ToggleAnnotations => {
                 self.annotations = !self.annotations;
-                self.say("no policy annotations in this session");
+                let none = if self.frame.annotations.is_empty() {
+                    " (none at this time: record them with `oprc run --annotations`)"
+                } else {
+                    ""
+                };
+                let state = if self.annotations { "on" } else { "off" };
+                self.say(&format!("policy annotations {state}{none}"));
             }
             Input::Command(action) => self.command(action),
             Input::SaveFrame => return Some(Effect::SaveFrame),
@@ -488,6 +494,7 @@ impl ViewerState {
             sub_step: self.sub_step as f32,
             selected: self.selected,
             drone_ids: true,
+            annotations: self.annotations,
         };
         let mut scene = Scene::of(&self.frame, &self.layout, &options);
         overlay::add(self, &mut scene);
