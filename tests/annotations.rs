@@ -80,7 +80,16 @@ fn mstc_shows_the_tree_and_each_drones_half_of_the_loop() {
             },
             Annotation::Path {
                 drone: Drone(2),
-                cells: vec![(0, 0), (0, 1), (0, 2), (0, 3), (1, 3), (1, 2), (1, 1), (2, 1)],
+                cells: vec![
+                    (0, 0),
+                    (0, 1),
+                    (0, 2),
+                    (0, 3),
+                    (1, 3),
+                    (1, 2),
+                    (1, 1),
+                    (2, 1)
+                ],
             },
         ]
     );
@@ -105,7 +114,11 @@ fn mstc_shows_the_tree_and_each_drones_half_of_the_loop() {
             ]
         )
     );
-    assert_eq!(r.annotations.len(), 8, "one entry per decision (each changes the paths)");
+    assert_eq!(
+        r.annotations.len(),
+        8,
+        "one entry per decision (each changes the paths)"
+    );
     assert_eq!(r.result.time, 80);
 }
 
@@ -129,7 +142,13 @@ fn annotations_survive_a_replay_file_and_are_in_force_until_the_next() {
     let mut plain = r.clone();
     plain.annotations.clear();
     assert!(!plain.to_json().contains("annotations"));
-    assert!(Timeline::new(&plain).unwrap().frame_at(5).annotations.is_empty());
+    assert!(
+        Timeline::new(&plain)
+            .unwrap()
+            .frame_at(5)
+            .annotations
+            .is_empty()
+    );
 }
 
 #[test]
@@ -171,7 +190,17 @@ fn the_scene_draws_paths_through_cell_centres_and_tree_edges_through_block_centr
     };
     let scene = Scene::of(&frame, &layout, &on);
     let centre = |(x, y): (i32, i32)| known.to_pixel(x as f32, y as f32);
-    let route = [(0, 0), (1, 0), (2, 0), (3, 0), (3, 1), (3, 2), (3, 3), (2, 3), (2, 2)];
+    let route = [
+        (0, 0),
+        (1, 0),
+        (2, 0),
+        (3, 0),
+        (3, 1),
+        (3, 2),
+        (3, 3),
+        (2, 3),
+        (2, 2),
+    ];
     let expected: Vec<(Point, Point)> = route
         .windows(2)
         .map(|w| (centre(w[0]), centre(w[1])))

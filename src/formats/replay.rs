@@ -11,9 +11,7 @@ use thiserror::Error;
 
 use super::atomic::write_atomically;
 use super::env_file::{self, EnvFileError};
-use crate::policy::{
-    Annotation, HistoryPlayback, PolicyContext, PolicyError, PolicySpec, build,
-};
+use crate::policy::{Annotation, HistoryPlayback, PolicyContext, PolicyError, PolicySpec, build};
 use crate::world::{
     Environment, Failure, MAX_DRONES, MAX_TIME_LIMIT, MoveHistory, Outcome, Position, Scenario,
     ScenarioConfig, ScenarioError, Stepping, Time,

@@ -519,7 +519,7 @@ mod tests {
     use super::*;
     use crate::formats::env_file;
     use crate::formats::replay::Replay;
-    use crate::policy::{PolicySpec, ScriptPolicy};
+    use crate::policy::{Annotation, PolicySpec, ScriptPolicy};
     use crate::world::{
         Altitude, CardinalDir, Failure, IntercardinalDir, Scenario, ScenarioConfig, VerticalDir,
     };
@@ -891,6 +891,69 @@ mod tests {
         // The start cell is seen at deployment: 1 of 9.
         assert_eq!(series.first(), Some(&(0, 1.0 / 9.0)));
         assert_eq!(series.last(), Some(&(34, 1.0)));
+    }
+
+    /// The lines of the current scene drawn in drone 1's annotation colour.
+    fn path_lines(s: &mut ViewerState) -> usize {
+        let color = crate::render::palette::drone_color(Drone(1));
+        s.scene()
+            .commands
+            .iter()
+            .filter(|c| matches!(c, Command::Line { color: k, .. } if *k == color))
+            .count()
+    }
+
+    #[test]
+    fn a_toggles_the_running_policys_annotations_and_past_frames_keep_theirs() {
+        let env = Arc::new(env_file::parse(THESIS_3X3).unwrap());
+        let spec = PolicySpec::named("mstc");
+        let ctx = crate::policy::PolicyContext { drones: 1, seed: 0 };
+        let policy = crate::policy::build(&spec, &ctx).unwrap();
+        let session = Session::live(env, ScenarioConfig::default(), spec, policy).unwrap();
+        let mut s = ViewerState::new(session, 640, 360);
+        assert!(s.annotations, "on by default");
+        s.update(&[Input::NextDecision], 0.0);
+        assert_eq!(s.time(), 10);
+        // Live: the policy's plan now, made at its last decision (at 0; the one at 10 comes
+        // with the next step): the rest of the loop from where the drone was then, one line
+        // per move.
+        let now = s.frame().annotations.clone();
+        let Some(Annotation::Path { drone, cells }) = now.last() else {
+            panic!("mstc shows a path: {now:?}");
+        };
+        assert_eq!(*drone, Drone(1));
+        assert_eq!(cells[..2], [(0, 0), (1, 0)]);
+        assert_eq!(s.frame().drones[0].position().ground, (1, 0));
+        assert_eq!(path_lines(&mut s), cells.len() - 1);
+        s.update(&[Input::ToggleAnnotations], 0.0);
+        assert!(!s.annotations);
+        assert_eq!(s.message(), Some("policy annotations off"));
+        assert_eq!(path_lines(&mut s), 0);
+        s.update(&[Input::ToggleAnnotations], 0.0);
+        assert_eq!(s.message(), Some("policy annotations on"));
+        assert_eq!(path_lines(&mut s), cells.len() - 1);
+        // Back at 0 the frame comes from what the session recorded: the same plan. Saved, the
+        // session keeps it.
+        s.seek(0);
+        assert_eq!(s.frame().annotations, now);
+        let saved = s.session.record().unwrap();
+        assert_eq!(saved.annotations.len(), 1);
+        assert_eq!(
+            (saved.annotations[0].t, &saved.annotations[0].items),
+            (0, &*now)
+        );
+    }
+
+    #[test]
+    fn a_says_so_when_there_is_nothing_to_draw() {
+        let mut s = hsfp();
+        s.update(&[Input::ToggleAnnotations], 0.0);
+        assert_eq!(
+            s.message(),
+            Some(
+                "policy annotations off (none at this time: record them with `oprc run --annotations`)"
+            )
+        );
     }
 }
 
