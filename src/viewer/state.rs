@@ -276,7 +276,7 @@ impl ViewerState {
                     ""
                 };
                 let state = if self.annotations { "on" } else { "off" };
-                self.say(&format!("policy annotations {state}{none}"));
+                self.say(format!("policy annotations {state}{none}"));
             }
             Input::Command(action) => self.command(action),
             Input::SaveFrame => return Some(Effect::SaveFrame),
