@@ -126,9 +126,14 @@ fn mstc_shows_the_tree_and_each_drones_half_of_the_loop() {
 fn annotations_survive_a_replay_file_and_are_in_force_until_the_next() {
     let r = annotated_replay(SQUARE, "mstc", 2);
     let json = r.to_json();
-    // The tree is written once; later entries name it by its index in the entry before.
+    // The tree and the paths are written once; later entries name the tree by its index in
+    // the entry before and each path as that entry's path less its first cell.
     assert_eq!(json.matches("\"Edges\"").count(), 1);
-    assert!(json.contains("{\"t\":10,\"items\":[0,"), "{json}");
+    assert_eq!(json.matches("\"Path\"").count(), 2);
+    assert!(
+        json.contains("{\"t\":10,\"items\":[0,[1,1],[2,1]]}"),
+        "{json}"
+    );
     let back = Replay::from_json(&json).unwrap();
     assert_eq!(back, r);
     assert!(back.verify().unwrap().is_empty());
@@ -160,6 +165,16 @@ fn a_file_keeping_an_item_that_was_not_there_is_refused() {
     let err = Replay::from_json(&json).unwrap_err().to_string();
     assert!(
         err.contains("the entry at t = 10 keeps item 7, but the entry before has 3"),
+        "{err}"
+    );
+    let json = r.to_json().replacen(
+        "{\"t\":10,\"items\":[0,[1,1]",
+        "{\"t\":10,\"items\":[0,[1,20]",
+        1,
+    );
+    let err = Replay::from_json(&json).unwrap_err().to_string();
+    assert!(
+        err.contains("takes item 1 less 20 cells, but that item has fewer cells or none"),
         "{err}"
     );
 }

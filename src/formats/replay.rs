@@ -62,21 +62,26 @@ pub struct AnnotationEntry {
     pub items: Vec<Annotation>,
 }
 
-/// How annotations are written: most decisions change one drone's path and nothing else, so
-/// an item still in force from the entry before is written as its index there.
-/// `{"t": 14, "items": [0, {"kind": "Path", …}, 2]}` is item 0 of the entry before, a new
-/// path, then item 2 of the entry before.
+/// How annotations are written. Most decisions change one drone's path and nothing else, and
+/// a path mostly loses cells at its front, so an item of an entry is written as one of:
+/// - `i`: item `i` of the entry before, unchanged;
+/// - `[i, k]`: item `i` of the entry before (a path or a territory) less its first `k` cells;
+/// - the item itself.
+///
+/// `{"t": 14, "items": [0, [1, 1], {"kind": "Path", …}]}` is the tree of the entry before,
+/// its first path one cell shorter, and a new path.
 pub mod annotation_delta {
     use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
     use super::AnnotationEntry;
     use crate::policy::Annotation;
-    use crate::world::Time;
+    use crate::world::{Drone, Position, Time};
 
     #[derive(Serialize, Deserialize)]
     #[serde(untagged)]
     enum Slot {
         Kept(usize),
+        Tail(usize, usize),
         New(Annotation),
     }
 
@@ -86,19 +91,50 @@ pub mod annotation_delta {
         items: Vec<Slot>,
     }
 
+    /// The drone and cells of a path, and whether it is one (else a territory).
+    fn cells_of(item: &Annotation) -> Option<(bool, Drone, &[Position])> {
+        match item {
+            Annotation::Path { drone, cells } => Some((true, *drone, cells)),
+            Annotation::Territory { drone, cells } => Some((false, *drone, cells)),
+            Annotation::Edges { .. } => None,
+        }
+    }
+
+    /// `whole` less its first `k` cells, as the same kind of item.
+    fn tail(whole: &Annotation, k: usize) -> Option<Annotation> {
+        let (path, drone, cells) = cells_of(whole)?;
+        let cells = cells.get(k..)?.to_vec();
+        Some(if path {
+            Annotation::Path { drone, cells }
+        } else {
+            Annotation::Territory { drone, cells }
+        })
+    }
+
+    fn slot(item: &Annotation, previous: &[Annotation]) -> Slot {
+        if let Some(i) = previous.iter().position(|p| p == item) {
+            return Slot::Kept(i);
+        }
+        if let Some((kind, drone, cells)) = cells_of(item) {
+            for (i, p) in previous.iter().enumerate() {
+                if let Some((k, d, before)) = cells_of(p)
+                    && (k, d) == (kind, drone)
+                    && before.len() > cells.len()
+                    && before.ends_with(cells)
+                {
+                    return Slot::Tail(i, before.len() - cells.len());
+                }
+            }
+        }
+        Slot::New(item.clone())
+    }
+
     pub fn serialize<S: Serializer>(entries: &[AnnotationEntry], s: S) -> Result<S::Ok, S::Error> {
         let mut previous: &[Annotation] = &[];
         let written: Vec<Written> = entries
             .iter()
             .map(|e| {
-                let items = e
-                    .items
-                    .iter()
-                    .map(|item| match previous.iter().position(|p| p == item) {
-                        Some(i) => Slot::Kept(i),
-                        None => Slot::New(item.clone()),
-                    })
-                    .collect();
+                let items = e.items.iter().map(|item| slot(item, previous)).collect();
                 previous = &e.items;
                 Written { t: e.t, items }
             })
@@ -111,18 +147,28 @@ pub mod annotation_delta {
         let mut entries: Vec<AnnotationEntry> = Vec::with_capacity(written.len());
         for w in written {
             let previous = entries.last().map_or(&[][..], |e| &e.items[..]);
+            let missing = |i: usize| {
+                serde::de::Error::custom(format!(
+                    "the entry at t = {} keeps item {i}, but the entry before has {}",
+                    w.t,
+                    previous.len()
+                ))
+            };
             let items = w
                 .items
                 .into_iter()
                 .map(|slot| match slot {
                     Slot::New(item) => Ok(item),
-                    Slot::Kept(i) => previous.get(i).cloned().ok_or_else(|| {
-                        serde::de::Error::custom(format!(
-                            "the entry at t = {} keeps item {i}, but the entry before has {}",
-                            w.t,
-                            previous.len()
-                        ))
-                    }),
+                    Slot::Kept(i) => previous.get(i).cloned().ok_or_else(|| missing(i)),
+                    Slot::Tail(i, k) => {
+                        let whole = previous.get(i).ok_or_else(|| missing(i))?;
+                        tail(whole, k).ok_or_else(|| {
+                            serde::de::Error::custom(format!(
+                                "the entry at t = {} takes item {i} less {k} cells, but that item has fewer cells or none",
+                                w.t
+                            ))
+                        })
+                    }
                 })
                 .collect::<Result<_, D::Error>>()?;
             entries.push(AnnotationEntry { t: w.t, items });
