@@ -64,8 +64,9 @@ pub mod palette {
     /// Policy annotations: spanning-tree edges (thin and dark: they run along the white gaps
     /// between cells, where anything lighter vanishes).
     pub const ANNOTATION_EDGE: Color = Color::rgb(20, 20, 20);
-    /// Opacity of a territory's tint over the knowledge map.
-    pub const TERRITORY_ALPHA: u8 = 90;
+    /// Opacity of a territory's tint over the knowledge map: light, so the knowledge colours
+    /// still read; the territory's outline, opaque, shows whose it is.
+    pub const TERRITORY_ALPHA: u8 = 50;
     /// One colour per drone for annotations, cycled by id: strong hues that read on the
     /// green, red and grey cells (none of them those cells' own colours).
     pub const DRONE_COLORS: [Color; 8] = [
@@ -546,11 +547,13 @@ impl Scene {
     fn annotations(&mut self, map: &MapArea, items: &[Annotation]) {
         for item in items {
             if let Annotation::Territory { drone, cells } = item {
-                let Color { r, g, b, .. } = palette::drone_color(*drone);
+                let color = palette::drone_color(*drone);
+                let Color { r, g, b, .. } = color;
                 let tint = Color::rgba(r, g, b, palette::TERRITORY_ALPHA);
                 for &cell in cells {
                     self.rect(map.cell_rect(cell), tint);
                 }
+                self.outline(map, cells, color);
             }
         }
         for item in items {
@@ -569,6 +572,44 @@ impl Scene {
                 let centre = |(x, y): Position| map.to_pixel(x as f32, y as f32);
                 for pair in cells.windows(2) {
                     self.line(centre(pair[0]), centre(pair[1]), width, color);
+                }
+            }
+        }
+    }
+
+    /// The border of a set of cells: each side of a cell whose neighbour across it is not in
+    /// the set, drawn just inside the cell so neighbouring territories' borders sit side by
+    /// side.
+    fn outline(&mut self, map: &MapArea, cells: &[Position], color: Color) {
+        let set: std::collections::HashSet<Position> = cells.iter().copied().collect();
+        let width = (map.cell * 0.12).max(1.5);
+        let inset = width / 2.0;
+        for &(x, y) in cells {
+            let r = map.cell_square((x, y));
+            let (left, right) = (r.x + inset, r.x + r.w - inset);
+            let (top, bottom) = (r.y + inset, r.y + r.h - inset);
+            // North is up: (x, y + 1) is above.
+            let sides = [
+                ((x, y + 1), Point::new(r.x, top), Point::new(r.x + r.w, top)),
+                (
+                    (x, y - 1),
+                    Point::new(r.x, bottom),
+                    Point::new(r.x + r.w, bottom),
+                ),
+                (
+                    (x - 1, y),
+                    Point::new(left, r.y),
+                    Point::new(left, r.y + r.h),
+                ),
+                (
+                    (x + 1, y),
+                    Point::new(right, r.y),
+                    Point::new(right, r.y + r.h),
+                ),
+            ];
+            for (next, from, to) in sides {
+                if !set.contains(&next) {
+                    self.line(from, to, width, color);
                 }
             }
         }
