@@ -282,3 +282,64 @@ fn territories_are_tinted_cells_under_the_lines() {
     };
     assert_eq!(tinted[0], known.cell_rect(own[0]));
 }
+
+fn oprc(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_oprc"))
+        .args(args)
+        .output()
+        .expect("oprc starts")
+}
+
+#[test]
+fn run_records_them_and_export_draws_them_only_when_asked() {
+    let tmp = tempfile::tempdir().unwrap();
+    let map = tmp.path().join("square.env");
+    std::fs::write(&map, SQUARE).unwrap();
+    let replay = tmp.path().join("r.json");
+    let (map_s, replay_s) = (map.to_str().unwrap(), replay.to_str().unwrap());
+    let run = [
+        "run", map_s, "--policy", "mstc", "--drones", "2", "--replay", replay_s,
+    ];
+    let out = oprc(&[&run[..], &["--annotations"]].concat());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let recorded = oprc::formats::replay::read(&replay).unwrap();
+    assert_eq!(recorded, annotated_replay(SQUARE, "mstc", 2));
+
+    let layout = Layout::new(640, 360);
+    let known = layout.maps(parse(SQUARE).unwrap().grid())[1];
+    let pixel_at = |dir: &str, x: f32, y: f32| {
+        let png = std::fs::read(tmp.path().join(dir).join("frame_000000.png")).unwrap();
+        let image = oprc::render::decode_png(&png).unwrap();
+        let p = known.to_pixel(x, y);
+        image.pixel(p.x as u32, p.y as u32).unwrap()
+    };
+    for (dir, flag) in [("on", Some("--annotations")), ("off", None)] {
+        let out_dir = tmp.path().join(dir);
+        let mut args = vec!["export", replay_s, "--out", out_dir.to_str().unwrap()];
+        args.extend(["--to", "0", "--width", "640", "--height", "360"]);
+        args.extend(flag);
+        let out = oprc(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    // Halfway from (1, 0) to (2, 0): drone 1's path. At (1.5, 0.5), between the centres of
+    // the two southern blocks: a tree edge.
+    assert_eq!(pixel_at("on", 1.5, 0.0), palette::drone_color(Drone(1)));
+    assert_eq!(pixel_at("on", 1.5, 0.5), palette::ANNOTATION_EDGE);
+    assert_ne!(pixel_at("off", 1.5, 0.0), palette::drone_color(Drone(1)));
+    assert_ne!(pixel_at("off", 1.5, 0.5), palette::ANNOTATION_EDGE);
+
+    // Recording them needs a replay to record them in.
+    let out = oprc(&["run", map_s, "--policy", "mstc", "--annotations"]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("--replay"), "{err}");
+}
