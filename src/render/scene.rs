@@ -567,7 +567,7 @@ impl Scene {
         }
         for item in items {
             if let Annotation::Path { drone, cells } = item {
-                let width = (map.cell * 0.15).max(1.5);
+                let width = (map.cell * 0.2).max(2.0);
                 let color = palette::drone_color(*drone);
                 let centre = |(x, y): Position| map.to_pixel(x as f32, y as f32);
                 for pair in cells.windows(2) {
