@@ -195,6 +195,23 @@ fn lines_in(scene: &Scene, color: oprc::render::Color) -> Vec<(Point, Point)> {
 
 #[test]
 fn the_scene_draws_paths_through_cell_centres_and_tree_edges_through_block_centres() {
+    assert_eq!(
+        oprc::render::scene::straight_runs(&[
+            (0, 0),
+            (1, 0),
+            (2, 0),
+            (1, 0),
+            (1, 2),
+            (1, 4),
+            (2, 5)
+        ]),
+        [
+            ((0, 0), (2, 0)),
+            ((2, 0), (1, 0)),
+            ((1, 0), (1, 4)),
+            ((1, 4), (2, 5))
+        ]
+    );
     let r = annotated_replay(SQUARE, "mstc", 2);
     let frame = Timeline::new(&r).unwrap().frame_at(0);
     let layout = Layout::new(640, 360);
@@ -205,23 +222,17 @@ fn the_scene_draws_paths_through_cell_centres_and_tree_edges_through_block_centr
     };
     let scene = Scene::of(&frame, &layout, &on);
     let centre = |(x, y): (i32, i32)| known.to_pixel(x as f32, y as f32);
-    let route = [
-        (0, 0),
-        (1, 0),
-        (2, 0),
-        (3, 0),
-        (3, 1),
-        (3, 2),
-        (3, 3),
-        (2, 3),
-        (2, 2),
+    // Drone 1's route (0, 0) … (3, 0) … (3, 3), (2, 3), (2, 2): one line per straight run.
+    let runs = [
+        ((0, 0), (3, 0)),
+        ((3, 0), (3, 3)),
+        ((3, 3), (2, 3)),
+        ((2, 3), (2, 2)),
     ];
-    let expected: Vec<(Point, Point)> = route
-        .windows(2)
-        .map(|w| (centre(w[0]), centre(w[1])))
-        .collect();
+    let expected: Vec<(Point, Point)> = runs.iter().map(|&(a, b)| (centre(a), centre(b))).collect();
     assert_eq!(lines_in(&scene, palette::drone_color(Drone(1))), expected);
-    assert_eq!(lines_in(&scene, palette::drone_color(Drone(2))).len(), 7);
+    // Drone 2's: (0, 0) … (0, 3), (1, 3) … (1, 1), (2, 1).
+    assert_eq!(lines_in(&scene, palette::drone_color(Drone(2))).len(), 4);
     // Corner (1, 1) is where cells (0, 0), (1, 0), (0, 1) and (1, 1) meet.
     let edges = lines_in(&scene, palette::ANNOTATION_EDGE);
     let corner = known.to_pixel(0.5, 0.5);
@@ -232,7 +243,7 @@ fn the_scene_draws_paths_through_cell_centres_and_tree_edges_through_block_centr
     let off = Scene::of(&frame, &layout, &SceneOptions::default());
     assert!(lines_in(&off, palette::drone_color(Drone(1))).is_empty());
     assert!(lines_in(&off, palette::ANNOTATION_EDGE).is_empty());
-    assert_eq!(scene.commands.len(), off.commands.len() + 8 + 7 + 3);
+    assert_eq!(scene.commands.len(), off.commands.len() + 4 + 4 + 3);
 }
 
 #[test]

@@ -570,8 +570,8 @@ impl Scene {
                 let width = (map.cell * 0.2).max(2.0);
                 let color = palette::drone_color(*drone);
                 let centre = |(x, y): Position| map.to_pixel(x as f32, y as f32);
-                for pair in cells.windows(2) {
-                    self.line(centre(pair[0]), centre(pair[1]), width, color);
+                for (from, to) in straight_runs(cells) {
+                    self.line(centre(from), centre(to), width, color);
                 }
             }
         }
@@ -623,6 +623,25 @@ impl Scene {
             color,
         });
     }
+}
+
+/// The polyline through `cells` as its straight runs: consecutive steps in the same
+/// direction make one segment (a sweep's column is one line, not one per cell: fewer
+/// commands to draw, and no joints along the way).
+pub fn straight_runs(cells: &[Position]) -> Vec<(Position, Position)> {
+    let step = |a: Position, b: Position| (b.0 - a.0, b.1 - a.1);
+    // Same direction: parallel (no cross product) and not reversed (positive dot product).
+    let ahead =
+        |(ux, uy): (i32, i32), (vx, vy): (i32, i32)| ux * vy == uy * vx && ux * vx + uy * vy > 0;
+    let mut runs: Vec<(Position, Position)> = Vec::new();
+    for pair in cells.windows(2) {
+        let (a, b) = (pair[0], pair[1]);
+        match runs.last_mut() {
+            Some(run) if run.1 == a && ahead(step(run.0, a), step(a, b)) => run.1 = b,
+            _ => runs.push((a, b)),
+        }
+    }
+    runs
 }
 
 /// The side in pixels of a drone's view square at `height` (0 Low, 1 High): one cell at

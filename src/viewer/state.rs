@@ -916,7 +916,7 @@ mod tests {
         assert_eq!(s.time(), 10);
         // Live: the policy's plan now, made at its last decision (at 0; the one at 10 comes
         // with the next step): the rest of the loop from where the drone was then, one line
-        // per move.
+        // per straight run.
         let now = s.frame().annotations.clone();
         let Some(Annotation::Path { drone, cells }) = now.last() else {
             panic!("mstc shows a path: {now:?}");
@@ -924,14 +924,16 @@ mod tests {
         assert_eq!(*drone, Drone(1));
         assert_eq!(cells[..2], [(0, 0), (1, 0)]);
         assert_eq!(s.frame().drones[0].position().ground, (1, 0));
-        assert_eq!(path_lines(&mut s), cells.len() - 1);
+        let runs = crate::render::scene::straight_runs(cells).len();
+        assert!(runs >= 2, "{cells:?}");
+        assert_eq!(path_lines(&mut s), runs);
         s.update(&[Input::ToggleAnnotations], 0.0);
         assert!(!s.annotations);
         assert_eq!(s.message(), Some("policy annotations off"));
         assert_eq!(path_lines(&mut s), 0);
         s.update(&[Input::ToggleAnnotations], 0.0);
         assert_eq!(s.message(), Some("policy annotations on"));
-        assert_eq!(path_lines(&mut s), cells.len() - 1);
+        assert_eq!(path_lines(&mut s), runs);
         // Back at 0 the frame comes from what the session recorded: the same plan. Saved, the
         // session keeps it.
         s.seek(0);
