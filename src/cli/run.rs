@@ -10,7 +10,7 @@ use clap::Args;
 use crate::bound::lower_bound;
 use crate::formats::atomic::write_atomically;
 use crate::formats::env_file;
-use crate::formats::replay::{self, Replay};
+use crate::formats::replay::{self, AnnotationRecorder, Replay};
 use crate::formats::result_line::ResultLine;
 use crate::policy::{PersistentPolicy, PolicyContext, PolicySpec, build, external, parse_param};
 use crate::world::{
@@ -66,6 +66,10 @@ pub struct RunArgs {
     /// Write what the policy learned, this scenario included, to this file.
     #[arg(long, value_name = "OUT.json")]
     save_policy_state: Option<PathBuf>,
+    /// Record the policy's annotations (planned paths, territories, tree edges) in the replay,
+    /// for `oprc view` and `oprc export --annotations`; makes the file larger.
+    #[arg(long, requires = "replay")]
+    annotations: bool,
     /// Print one JSON result object (a batch result line).
     #[arg(long)]
     json: bool,
@@ -205,7 +209,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<i32> {
     if let Some(path) = &args.policy_state {
         restore_policy_state(path, policy.as_mut(), &spec.name)?;
     }
-    let scenario = Scenario::new(Arc::clone(&env), policy, &config).map_err(|e| match e {
+    let mut scenario = Scenario::new(Arc::clone(&env), policy, &config).map_err(|e| match e {
         ScenarioError::Environment(_) => {
             anyhow::Error::from(e).context(format!("environment file {}", args.env.display()))
         }
@@ -213,6 +217,15 @@ pub fn run(args: RunArgs) -> anyhow::Result<i32> {
     })?;
     let start = scenario.world().ensemble()[0].1.position().ground;
     let clock = Instant::now();
+    // Annotations are asked for between steps, after each decision; the rules never see them.
+    let mut annotations = AnnotationRecorder::default();
+    if args.annotations {
+        while !scenario.is_over() {
+            let t = scenario.time();
+            scenario.advance();
+            annotations.observe(t, scenario.policy().annotations());
+        }
+    }
     let (outcome, policy) = scenario.run();
     let wall_ms = clock.elapsed().as_secs_f64() * 1e3;
     if let Some(error) = &outcome.error {
@@ -223,7 +236,8 @@ pub fn run(args: RunArgs) -> anyhow::Result<i32> {
         save_policy_state(path, policy.state(), &spec.name)?;
     }
     if let Some(path) = &args.replay {
-        let recorded = Replay::record(&env, &config, spec.clone(), &outcome);
+        let mut recorded = Replay::record(&env, &config, spec.clone(), &outcome);
+        recorded.annotations = annotations.into_entries();
         replay::write(path, &recorded)
             .with_context(|| format!("cannot write replay {}", path.display()))?;
     }

@@ -11,7 +11,7 @@ use thiserror::Error;
 
 use super::atomic::write_atomically;
 use super::env_file::{self, EnvFileError};
-use crate::policy::{HistoryPlayback, PolicyContext, PolicyError, PolicySpec, build};
+use crate::policy::{Annotation, HistoryPlayback, PolicyContext, PolicyError, PolicySpec, build};
 use crate::world::{
     Environment, Failure, MAX_DRONES, MAX_TIME_LIMIT, MoveHistory, Outcome, Position, Scenario,
     ScenarioConfig, ScenarioError, Stepping, Time,
@@ -43,6 +43,166 @@ pub struct Replay {
     /// Counts for reports; checked by `verify` when present.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stats: Option<ReplayStats>,
+    /// The policy's annotations, for drawing only (`oprc run --annotations`): each entry is
+    /// in force from its time until the next one. Empty when not recorded. In the file an
+    /// entry names the items it carries over unchanged from the one before (see
+    /// [`annotation_delta`]).
+    #[serde(
+        default,
+        skip_serializing_if = "Vec::is_empty",
+        with = "annotation_delta"
+    )]
+    pub annotations: Vec<AnnotationEntry>,
+}
+
+/// The policy's annotations after its decision at time `t` (a replay extra, SPEC 6).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct AnnotationEntry {
+    pub t: Time,
+    pub items: Vec<Annotation>,
+}
+
+/// How annotations are written. Most decisions change one drone's path and nothing else, and
+/// a path mostly loses cells at its front, so an item of an entry is written as one of:
+/// - `i`: item `i` of the entry before, unchanged;
+/// - `[i, k]`: item `i` of the entry before (a path or a territory) less its first `k` cells;
+/// - the item itself.
+///
+/// `{"t": 14, "items": [0, [1, 1], {"kind": "Path", …}]}` is the tree of the entry before,
+/// its first path one cell shorter, and a new path.
+pub mod annotation_delta {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    use super::AnnotationEntry;
+    use crate::policy::Annotation;
+    use crate::world::{Drone, Position, Time};
+
+    #[derive(Serialize, Deserialize)]
+    #[serde(untagged)]
+    enum Slot {
+        Kept(usize),
+        Tail(usize, usize),
+        New(Annotation),
+    }
+
+    #[derive(Serialize, Deserialize)]
+    struct Written {
+        t: Time,
+        items: Vec<Slot>,
+    }
+
+    /// The drone and cells of a path, and whether it is one (else a territory).
+    fn cells_of(item: &Annotation) -> Option<(bool, Drone, &[Position])> {
+        match item {
+            Annotation::Path { drone, cells } => Some((true, *drone, cells)),
+            Annotation::Territory { drone, cells } => Some((false, *drone, cells)),
+            Annotation::Edges { .. } => None,
+        }
+    }
+
+    /// `whole` less its first `k` cells, as the same kind of item.
+    fn tail(whole: &Annotation, k: usize) -> Option<Annotation> {
+        let (path, drone, cells) = cells_of(whole)?;
+        let cells = cells.get(k..)?.to_vec();
+        Some(if path {
+            Annotation::Path { drone, cells }
+        } else {
+            Annotation::Territory { drone, cells }
+        })
+    }
+
+    fn slot(item: &Annotation, previous: &[Annotation]) -> Slot {
+        if let Some(i) = previous.iter().position(|p| p == item) {
+            return Slot::Kept(i);
+        }
+        if let Some((kind, drone, cells)) = cells_of(item) {
+            for (i, p) in previous.iter().enumerate() {
+                if let Some((k, d, before)) = cells_of(p)
+                    && (k, d) == (kind, drone)
+                    && before.len() > cells.len()
+                    && before.ends_with(cells)
+                {
+                    return Slot::Tail(i, before.len() - cells.len());
+                }
+            }
+        }
+        Slot::New(item.clone())
+    }
+
+    pub fn serialize<S: Serializer>(entries: &[AnnotationEntry], s: S) -> Result<S::Ok, S::Error> {
+        let mut previous: &[Annotation] = &[];
+        let written: Vec<Written> = entries
+            .iter()
+            .map(|e| {
+                let items = e.items.iter().map(|item| slot(item, previous)).collect();
+                previous = &e.items;
+                Written { t: e.t, items }
+            })
+            .collect();
+        written.serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<AnnotationEntry>, D::Error> {
+        let written = Vec::<Written>::deserialize(d)?;
+        let mut entries: Vec<AnnotationEntry> = Vec::with_capacity(written.len());
+        for w in written {
+            let previous = entries.last().map_or(&[][..], |e| &e.items[..]);
+            let missing = |i: usize| {
+                serde::de::Error::custom(format!(
+                    "the entry at t = {} keeps item {i}, but the entry before has {}",
+                    w.t,
+                    previous.len()
+                ))
+            };
+            let items = w
+                .items
+                .into_iter()
+                .map(|slot| match slot {
+                    Slot::New(item) => Ok(item),
+                    Slot::Kept(i) => previous.get(i).cloned().ok_or_else(|| missing(i)),
+                    Slot::Tail(i, k) => {
+                        let whole = previous.get(i).ok_or_else(|| missing(i))?;
+                        tail(whole, k).ok_or_else(|| {
+                            serde::de::Error::custom(format!(
+                                "the entry at t = {} takes item {i} less {k} cells, but that item has fewer cells or none",
+                                w.t
+                            ))
+                        })
+                    }
+                })
+                .collect::<Result<_, D::Error>>()?;
+            entries.push(AnnotationEntry { t: w.t, items });
+        }
+        Ok(entries)
+    }
+}
+
+/// Collects a run's annotations as [`AnnotationEntry`] values, keeping a new entry only when
+/// the annotations changed.
+#[derive(Clone, Debug, Default)]
+pub struct AnnotationRecorder {
+    entries: Vec<AnnotationEntry>,
+}
+
+impl AnnotationRecorder {
+    /// Notes the policy's annotations after its decision at `t` (times never decreasing); a
+    /// second look at the same time replaces the first.
+    pub fn observe(&mut self, t: Time, items: Vec<Annotation>) {
+        if self.entries.last().is_some_and(|e| e.t == t) {
+            self.entries.pop();
+        }
+        let last = self.entries.last().map_or(&[][..], |e| &e.items[..]);
+        if items != last {
+            self.entries.push(AnnotationEntry { t, items });
+        }
+    }
+    /// The entries so far.
+    pub fn entries(&self) -> &[AnnotationEntry] {
+        &self.entries
+    }
+    pub fn into_entries(self) -> Vec<AnnotationEntry> {
+        self.entries
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -129,6 +289,7 @@ impl Replay {
                 decisions: outcome.decisions,
                 rejected: outcome.rejected,
             }),
+            annotations: Vec::new(),
         }
     }
 
@@ -268,6 +429,16 @@ impl Replay {
                     "field failures[{i}]: time {} comes before {}",
                     f.t,
                     self.failures[i - 1].t
+                ));
+            }
+        }
+        for (i, pair) in self.annotations.windows(2).enumerate() {
+            if pair[1].t <= pair[0].t {
+                return invalid(format!(
+                    "field annotations[{}]: time {} does not come after {}",
+                    i + 1,
+                    pair[1].t,
+                    pair[0].t
                 ));
             }
         }

@@ -4,6 +4,7 @@
 //! name and parameters for every command.
 
 mod adaptive;
+mod annotation;
 mod crew;
 pub mod external;
 mod high_cover;
@@ -23,6 +24,7 @@ mod tour_follower;
 use crate::world::{NextActions, Time, WorldView};
 
 pub use adaptive::{AdaptivePolicy, Arm, Learned, Tuning};
+pub use annotation::Annotation;
 pub use external::ExternalPolicy;
 pub use high_cover::CoverAltitude;
 pub use hsfp::HighSweepFirstPolicy;
@@ -66,6 +68,12 @@ pub trait Policy {
     fn error(&self) -> Option<String> {
         None
     }
+
+    /// What the policy plans now, for drawing (none by default). Asked only by viewers and
+    /// recorders, between steps; never by the rules.
+    fn annotations(&self) -> Vec<Annotation> {
+        Vec::new()
+    }
 }
 
 /// A policy that carries what it learned from one scenario into the next (thesis section 2.3).
@@ -101,6 +109,9 @@ impl<P: Policy + ?Sized> Policy for Box<P> {
     fn error(&self) -> Option<String> {
         (**self).error()
     }
+    fn annotations(&self) -> Vec<Annotation> {
+        (**self).annotations()
+    }
 }
 
 impl<P: Policy + ?Sized> Policy for &mut P {
@@ -115,5 +126,8 @@ impl<P: Policy + ?Sized> Policy for &mut P {
     }
     fn error(&self) -> Option<String> {
         (**self).error()
+    }
+    fn annotations(&self) -> Vec<Annotation> {
+        (**self).annotations()
     }
 }

@@ -6,6 +6,7 @@
 //! Pixel coordinates: x grows right, y grows down, (0, 0) is the top-left corner of the
 //! image. Map y grows North, so it is flipped here and nowhere else.
 
+use crate::policy::Annotation;
 use crate::world::{DetailReq, Drone, Grid, Patch, PatchInfo, Position};
 
 use super::frame::{DroneFrame, Frame};
@@ -60,6 +61,29 @@ pub mod palette {
     pub const FAILED_MARK: Color = Color::rgb(140, 0, 0);
     /// Timer, labels and drone ids.
     pub const TEXT: Color = Color::rgb(0, 0, 0);
+    /// Policy annotations: spanning-tree edges (thin and dark: they run along the white gaps
+    /// between cells, where anything lighter vanishes).
+    pub const ANNOTATION_EDGE: Color = Color::rgb(20, 20, 20);
+    /// Opacity of a territory's tint over the knowledge map: light, so the knowledge colours
+    /// still read; the territory's outline, opaque, shows whose it is.
+    pub const TERRITORY_ALPHA: u8 = 50;
+    /// One colour per drone for annotations, cycled by id: strong hues that read on the
+    /// green, red and grey cells (none of them those cells' own colours).
+    pub const DRONE_COLORS: [Color; 8] = [
+        Color::rgb(20, 90, 230),
+        Color::rgb(250, 170, 0),
+        Color::rgb(170, 30, 200),
+        Color::rgb(0, 200, 220),
+        Color::rgb(255, 240, 40),
+        Color::rgb(240, 60, 160),
+        Color::rgb(10, 60, 40),
+        Color::rgb(255, 255, 255),
+    ];
+
+    /// The annotation colour of drone `id` (ids from 1).
+    pub fn drone_color(id: crate::world::Drone) -> Color {
+        DRONE_COLORS[(id.0.max(1) as usize - 1) % DRONE_COLORS.len()]
+    }
 }
 
 /// A point in pixels.
@@ -278,6 +302,8 @@ pub struct SceneOptions {
     pub selected: Option<Drone>,
     /// Draw each drone's id beside it.
     pub drone_ids: bool,
+    /// Draw the frame's policy annotations on the knowledge map.
+    pub annotations: bool,
 }
 
 impl Default for SceneOptions {
@@ -286,6 +312,7 @@ impl Default for SceneOptions {
             sub_step: 0.0,
             selected: None,
             drone_ids: true,
+            annotations: false,
         }
     }
 }
@@ -342,6 +369,9 @@ impl Scene {
         }
         for (pos, info) in frame.info.cells() {
             scene.knowledge_cell(&known, pos, info);
+        }
+        if options.annotations {
+            scene.annotations(&known, &frame.annotations);
         }
         for failed in &frame.failed {
             let (x, y) = (failed.at.ground.0 as f32, failed.at.ground.1 as f32);
@@ -513,6 +543,78 @@ impl Scene {
         }
     }
 
+    /// Territories under the edges under the paths, so the thin lines stay visible.
+    fn annotations(&mut self, map: &MapArea, items: &[Annotation]) {
+        for item in items {
+            if let Annotation::Territory { drone, cells } = item {
+                let color = palette::drone_color(*drone);
+                let Color { r, g, b, .. } = color;
+                let tint = Color::rgba(r, g, b, palette::TERRITORY_ALPHA);
+                for &cell in cells {
+                    self.rect(map.cell_rect(cell), tint);
+                }
+                self.outline(map, cells, color);
+            }
+        }
+        for item in items {
+            if let Annotation::Edges { pairs } = item {
+                let width = (map.cell * 0.12).max(1.5);
+                let corner = |(x, y): Position| map.to_pixel(x as f32 - 0.5, y as f32 - 0.5);
+                for &(a, b) in pairs {
+                    self.line(corner(a), corner(b), width, palette::ANNOTATION_EDGE);
+                }
+            }
+        }
+        for item in items {
+            if let Annotation::Path { drone, cells } = item {
+                let width = (map.cell * 0.2).max(2.0);
+                let color = palette::drone_color(*drone);
+                let centre = |(x, y): Position| map.to_pixel(x as f32, y as f32);
+                for (from, to) in straight_runs(cells) {
+                    self.line(centre(from), centre(to), width, color);
+                }
+            }
+        }
+    }
+
+    /// The border of a set of cells: each side of a cell whose neighbour across it is not in
+    /// the set, drawn just inside the cell so neighbouring territories' borders sit side by
+    /// side.
+    fn outline(&mut self, map: &MapArea, cells: &[Position], color: Color) {
+        let set: std::collections::HashSet<Position> = cells.iter().copied().collect();
+        let width = (map.cell * 0.12).max(1.5);
+        let inset = width / 2.0;
+        for &(x, y) in cells {
+            let r = map.cell_square((x, y));
+            let (left, right) = (r.x + inset, r.x + r.w - inset);
+            let (top, bottom) = (r.y + inset, r.y + r.h - inset);
+            // North is up: (x, y + 1) is above.
+            let sides = [
+                ((x, y + 1), Point::new(r.x, top), Point::new(r.x + r.w, top)),
+                (
+                    (x, y - 1),
+                    Point::new(r.x, bottom),
+                    Point::new(r.x + r.w, bottom),
+                ),
+                (
+                    (x - 1, y),
+                    Point::new(left, r.y),
+                    Point::new(left, r.y + r.h),
+                ),
+                (
+                    (x + 1, y),
+                    Point::new(right, r.y),
+                    Point::new(right, r.y + r.h),
+                ),
+            ];
+            for (next, from, to) in sides {
+                if !set.contains(&next) {
+                    self.line(from, to, width, color);
+                }
+            }
+        }
+    }
+
     fn line(&mut self, from: Point, to: Point, width: f32, color: Color) {
         self.commands.push(Command::Line {
             from,
@@ -521,6 +623,25 @@ impl Scene {
             color,
         });
     }
+}
+
+/// The polyline through `cells` as its straight runs: consecutive steps in the same
+/// direction make one segment (a sweep's column is one line, not one per cell: fewer
+/// commands to draw, and no joints along the way).
+pub fn straight_runs(cells: &[Position]) -> Vec<(Position, Position)> {
+    let step = |a: Position, b: Position| (b.0 - a.0, b.1 - a.1);
+    // Same direction: parallel (no cross product) and not reversed (positive dot product).
+    let ahead =
+        |(ux, uy): (i32, i32), (vx, vy): (i32, i32)| ux * vy == uy * vx && ux * vx + uy * vy > 0;
+    let mut runs: Vec<(Position, Position)> = Vec::new();
+    for pair in cells.windows(2) {
+        let (a, b) = (pair[0], pair[1]);
+        match runs.last_mut() {
+            Some(run) if run.1 == a && ahead(step(run.0, a), step(a, b)) => run.1 = b,
+            _ => runs.push((a, b)),
+        }
+    }
+    runs
 }
 
 /// The side in pixels of a drone's view square at `height` (0 Low, 1 High): one cell at
