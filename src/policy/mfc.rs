@@ -20,34 +20,34 @@ use std::cell::RefCell;
 use crate::planning::spanning_tree::{
     BlockForest, BlockGrid, best_loop, circumnavigate, tree_edges,
 };
-use crate::world::{
-    Altitude, Drone, DronePosition, Footprint, NextActions, Position, Time, WorldView,
-};
+use crate::world::{Altitude, Drone, DronePosition, Footprint, Position, Time, WorldView};
 
 use super::high_cover::{CoverAltitude, plan_targets};
-use super::tour_follower::TourFollower;
-use super::{Annotation, PersistentPolicy, Policy};
+use super::tour_follower::{PlannedTours, TourFollower, TourPlan};
 
-/// MFC-style forest coverage; see the module documentation.
+/// How `mfc` plans; the policy is [`MultiRobotForestCoverage`].
 #[derive(Clone, Debug)]
-pub struct MultiRobotForestCoverage {
-    follower: Option<TourFollower>,
+pub struct MfcPlan {
     /// Whether a drone that runs out of cells takes the far end of the longest queue.
     rebalance: bool,
     altitude: CoverAltitude,
 }
 
+/// The `mfc` policy: `MfcPlan`'s tours, followed.
+pub type MultiRobotForestCoverage = PlannedTours<MfcPlan>;
+
 impl MultiRobotForestCoverage {
     /// `rebalance`: whether a drone that runs out of cells takes over the far end of the
     /// longest remaining queue (off: the plain algorithm, where it stays idle).
     pub fn new(rebalance: bool, altitude: CoverAltitude) -> MultiRobotForestCoverage {
-        MultiRobotForestCoverage {
-            follower: None,
+        PlannedTours::with_plan(MfcPlan {
             rebalance,
             altitude,
-        }
+        })
     }
+}
 
+impl TourPlan for MfcPlan {
     fn plan(&self, view: &WorldView<'_>) -> TourFollower {
         let footprint = view.info.footprint();
         let start = view
@@ -185,29 +185,4 @@ fn cut_tree(
         weight[b] = sum;
     }
     Some(cuts)
-}
-
-impl Policy for MultiRobotForestCoverage {
-    fn next_move(&mut self, view: &WorldView<'_>) -> NextActions {
-        if self.follower.is_none() {
-            self.follower = Some(self.plan(view));
-        }
-        self.follower
-            .as_mut()
-            .map_or_else(NextActions::new, |f| f.next_move(view))
-    }
-
-    /// The forest (at Low) and each drone's remaining tour.
-    fn annotations(&self) -> Vec<Annotation> {
-        self.follower
-            .as_ref()
-            .map_or_else(Vec::new, TourFollower::annotations)
-    }
-}
-
-impl PersistentPolicy for MultiRobotForestCoverage {
-    /// The next scenario may have another map: plan afresh at its first decision.
-    fn cleanup(&mut self, _next: &WorldView<'_>) {
-        self.follower = None;
-    }
 }

@@ -15,34 +15,34 @@ use crate::planning::DistanceField;
 use std::cell::RefCell;
 
 use crate::planning::spanning_tree::{best_loop, ground_time, tree_edges};
-use crate::world::{
-    Altitude, Drone, DronePosition, Footprint, NextActions, Position, Time, WorldView,
-};
+use crate::world::{Altitude, Drone, DronePosition, Footprint, Position, Time, WorldView};
 
 use super::high_cover::{CoverAltitude, plan_targets};
-use super::tour_follower::TourFollower;
-use super::{Annotation, PersistentPolicy, Policy};
+use super::tour_follower::{PlannedTours, TourFollower, TourPlan};
 
-/// MSTC with balanced segments; see the module documentation.
+/// How `mstc` plans; the policy is [`MultiRobotSpanningTreeCoverage`].
 #[derive(Clone, Debug)]
-pub struct MultiRobotSpanningTreeCoverage {
-    follower: Option<TourFollower>,
+pub struct MstcPlan {
     /// Whether a drone that runs out of cells takes the far end of the longest queue.
     rebalance: bool,
     altitude: CoverAltitude,
 }
 
+/// The `mstc` policy: `MstcPlan`'s tours, followed.
+pub type MultiRobotSpanningTreeCoverage = PlannedTours<MstcPlan>;
+
 impl MultiRobotSpanningTreeCoverage {
     /// `rebalance`: whether a drone that runs out of cells takes over the far end of the
     /// longest remaining queue (off: the plain algorithm, where it stays idle).
     pub fn new(rebalance: bool, altitude: CoverAltitude) -> MultiRobotSpanningTreeCoverage {
-        MultiRobotSpanningTreeCoverage {
-            follower: None,
+        PlannedTours::with_plan(MstcPlan {
             rebalance,
             altitude,
-        }
+        })
     }
+}
 
+impl TourPlan for MstcPlan {
     fn plan(&self, view: &WorldView<'_>) -> TourFollower {
         let footprint = view.info.footprint();
         let start = view
@@ -148,29 +148,4 @@ pub(crate) fn balanced_segments(
         .collect();
     segments.resize(k, Vec::new());
     segments
-}
-
-impl Policy for MultiRobotSpanningTreeCoverage {
-    fn next_move(&mut self, view: &WorldView<'_>) -> NextActions {
-        if self.follower.is_none() {
-            self.follower = Some(self.plan(view));
-        }
-        self.follower
-            .as_mut()
-            .map_or_else(NextActions::new, |f| f.next_move(view))
-    }
-
-    /// The spanning tree (at Low) and each drone's remaining tour.
-    fn annotations(&self) -> Vec<Annotation> {
-        self.follower
-            .as_ref()
-            .map_or_else(Vec::new, TourFollower::annotations)
-    }
-}
-
-impl PersistentPolicy for MultiRobotSpanningTreeCoverage {
-    /// The next scenario may have another map: plan afresh at its first decision.
-    fn cleanup(&mut self, _next: &WorldView<'_>) {
-        self.follower = None;
-    }
 }

@@ -20,28 +20,27 @@
 use std::cell::RefCell;
 
 use crate::planning::spanning_tree::{best_loop, tree_edges};
-use crate::world::{Footprint, NextActions, Position, WorldView};
+use crate::world::{Footprint, Position, WorldView};
 
 use super::high_cover::{CoverAltitude, plan_targets};
-use super::tour_follower::TourFollower;
-use super::{Annotation, PersistentPolicy, Policy};
+use super::tour_follower::{PlannedTours, TourFollower, TourPlan};
 
-/// Single-drone STC; see the module documentation for k drones.
-#[derive(Clone, Debug, Default)]
-pub struct SpanningTreeCoverage {
-    /// Planned at the first decision, when the footprint and the start are known.
-    follower: Option<TourFollower>,
+/// How `stc` plans; the policy is [`SpanningTreeCoverage`].
+#[derive(Clone, Debug)]
+pub struct StcPlan {
     altitude: CoverAltitude,
 }
 
+/// The `stc` policy: `StcPlan`'s tours, followed.
+pub type SpanningTreeCoverage = PlannedTours<StcPlan>;
+
 impl SpanningTreeCoverage {
     pub fn new(altitude: CoverAltitude) -> SpanningTreeCoverage {
-        SpanningTreeCoverage {
-            follower: None,
-            altitude,
-        }
+        PlannedTours::with_plan(StcPlan { altitude })
     }
+}
 
+impl TourPlan for StcPlan {
     fn plan(&self, view: &WorldView<'_>) -> TourFollower {
         let footprint = view.info.footprint();
         let start = view
@@ -89,29 +88,4 @@ fn both_ways(
             }
         })
         .collect()
-}
-
-impl Policy for SpanningTreeCoverage {
-    fn next_move(&mut self, view: &WorldView<'_>) -> NextActions {
-        if self.follower.is_none() {
-            self.follower = Some(self.plan(view));
-        }
-        self.follower
-            .as_mut()
-            .map_or_else(NextActions::new, |f| f.next_move(view))
-    }
-
-    /// The spanning tree (at Low) and each drone's remaining tour.
-    fn annotations(&self) -> Vec<Annotation> {
-        self.follower
-            .as_ref()
-            .map_or_else(Vec::new, TourFollower::annotations)
-    }
-}
-
-impl PersistentPolicy for SpanningTreeCoverage {
-    /// The next scenario may have another map: plan afresh at its first decision.
-    fn cleanup(&mut self, _next: &WorldView<'_>) {
-        self.follower = None;
-    }
 }

@@ -10,7 +10,7 @@
 use std::cmp::Reverse;
 use std::collections::VecDeque;
 
-use super::Annotation;
+use super::{Annotation, PersistentPolicy, Policy};
 use crate::planning::{chebyshev, ground_path};
 use crate::world::{
     Action, Altitude, Drone, DronePosition, NextActions, PatchInfo, Position, Time, VerticalDir,
@@ -314,5 +314,50 @@ impl Leg {
             };
         }
         self.route.pop_front()
+    }
+}
+
+/// How a tour-following policy (stc, mstc, mfc) plans, at the first decision of a scenario.
+pub(crate) trait TourPlan {
+    fn plan(&self, view: &WorldView<'_>) -> TourFollower;
+}
+
+/// A tour-following policy: plans with `P` at the first decision, when the footprint and the
+/// start are known, then follows the tours; after `cleanup` it plans afresh for the next map.
+#[derive(Clone, Debug)]
+pub struct PlannedTours<P> {
+    plan: P,
+    follower: Option<TourFollower>,
+}
+
+impl<P> PlannedTours<P> {
+    pub(super) fn with_plan(plan: P) -> PlannedTours<P> {
+        PlannedTours {
+            plan,
+            follower: None,
+        }
+    }
+}
+
+impl<P: TourPlan> Policy for PlannedTours<P> {
+    fn next_move(&mut self, view: &WorldView<'_>) -> NextActions {
+        let plan = &self.plan;
+        self.follower
+            .get_or_insert_with(|| plan.plan(view))
+            .next_move(view)
+    }
+
+    /// The spanning tree (at Low) and each drone's remaining tour.
+    fn annotations(&self) -> Vec<Annotation> {
+        self.follower
+            .as_ref()
+            .map_or_else(Vec::new, TourFollower::annotations)
+    }
+}
+
+impl<P: TourPlan> PersistentPolicy for PlannedTours<P> {
+    /// The next scenario may have another map: plan afresh at its first decision.
+    fn cleanup(&mut self, _next: &WorldView<'_>) {
+        self.follower = None;
     }
 }
