@@ -2,7 +2,10 @@
 //! noticing which drones have failed since the last decision.
 
 use crate::planning::{chebyshev, route, step_between};
-use crate::world::{Action, Drone, EnsembleStatus, Footprint, Position, find_drone};
+use crate::world::{
+    Action, Drone, DronePosition, EnsembleStatus, Footprint, NextActions, Position, WorldView,
+    find_drone,
+};
 
 /// A route to a target cell, followed one move each time the drone waits. Kept between
 /// decisions so a search runs once per leg, not once per move.
@@ -62,4 +65,26 @@ pub(crate) fn newly_failed<'a>(
     known.filter_map(move |(slot, drone, operational)| {
         (operational && find_drone(ensemble, drone).is_none()).then_some(slot)
     })
+}
+
+/// Where the drones were deployed, as a plan made at the first decision sees it: the cell of
+/// the first operational drone (all start together), or the footprint's default start.
+pub(crate) fn deployment_cell(view: &WorldView<'_>) -> Position {
+    view.ensemble
+        .first()
+        .map_or(view.info.footprint().default_start(), |(_, s)| {
+            s.position().ground
+        })
+}
+
+/// Commands every waiting drone that has a slot in the crew: `slot_of` finds a drone's slot,
+/// `decide` gives its next action (none when it has nothing to do now).
+pub(crate) fn command_waiting(
+    view: &WorldView<'_>,
+    slot_of: impl Fn(Drone) -> Option<usize>,
+    mut decide: impl FnMut(usize, DronePosition) -> Option<Action>,
+) -> NextActions {
+    view.waiting_drones()
+        .filter_map(|(drone, at)| Some((drone, decide(slot_of(drone)?, at)?)))
+        .collect()
 }

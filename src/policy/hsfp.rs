@@ -29,7 +29,7 @@ use crate::world::{
     PatchInfo, Position, Time, VerticalDir, WorldView, find_drone,
 };
 
-use super::crew::{Leg, newly_failed};
+use super::crew::{Leg, command_waiting, deployment_cell, newly_failed};
 use super::{Annotation, PersistentPolicy, Policy};
 
 /// Width of a High lane: a High drone sees a 3×3 block.
@@ -151,10 +151,7 @@ struct Plan {
 impl Plan {
     fn new(view: &WorldView<'_>, close_prior: f64) -> Plan {
         let footprint = view.info.footprint();
-        let start = view
-            .ensemble
-            .first()
-            .map_or(footprint.default_start(), |(_, s)| s.position().ground);
+        let start = deployment_cell(view);
         let order = boustrophedon(footprint, start, LANE);
         let x0 = footprint.grid().origin().0;
         let bands = (footprint.grid().width() as usize).div_ceil(LANE as usize);
@@ -628,16 +625,11 @@ impl Policy for HighSweepFirstPolicy {
             .plan
             .get_or_insert_with(|| Plan::new(view, self.close_share));
         plan.reassign_failed(view);
-        let mut actions = NextActions::new();
-        for (drone, at) in view.waiting_drones() {
-            let Some(slot) = plan.crew.iter().position(|s| s.drone == drone) else {
-                continue;
-            };
-            if let Some(action) = plan.decide(slot, at, view, self.steal) {
-                actions.push((drone, action));
-            }
-        }
-        actions
+        let crew: Vec<Drone> = plan.crew.iter().map(|s| s.drone).collect();
+        let slot_of = |drone| crew.iter().position(|&d| d == drone);
+        command_waiting(view, slot_of, |slot, at| {
+            plan.decide(slot, at, view, self.steal)
+        })
     }
 
     /// Each operational drone's territory still to sweep at High, then its Low tour still to

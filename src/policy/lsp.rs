@@ -23,7 +23,7 @@ use crate::world::{
     find_drone,
 };
 
-use super::crew::{Leg, newly_failed};
+use super::crew::{Leg, command_waiting, deployment_cell, newly_failed};
 use super::{Annotation, PersistentPolicy, Policy};
 
 /// A steal must promise to finish at least this much sooner, so drones do not trade cells
@@ -73,10 +73,7 @@ struct Sweeper {
 impl Plan {
     fn new(view: &WorldView<'_>) -> Plan {
         let footprint = view.info.footprint();
-        let start = view
-            .ensemble
-            .first()
-            .map_or(footprint.default_start(), |(_, s)| s.position().ground);
+        let start = deployment_cell(view);
         let order = boustrophedon(footprint, start, 1);
         let mut distance = GroundDistance::new();
         let mut prefix = Vec::with_capacity(order.len());
@@ -314,16 +311,11 @@ impl Policy for LowSweepPolicy {
     fn next_move(&mut self, view: &WorldView<'_>) -> NextActions {
         let plan = self.plan.get_or_insert_with(|| Plan::new(view));
         plan.reassign_failed(view);
-        let mut actions = NextActions::new();
-        for (drone, at) in view.waiting_drones() {
-            let Some(slot) = plan.crew.iter().position(|s| s.drone == drone) else {
-                continue;
-            };
-            if let Some(action) = plan.decide(slot, at, view, self.steal) {
-                actions.push((drone, action));
-            }
-        }
-        actions
+        let crew: Vec<Drone> = plan.crew.iter().map(|s| s.drone).collect();
+        let slot_of = |drone| crew.iter().position(|&d| d == drone);
+        command_waiting(view, slot_of, |slot, at| {
+            plan.decide(slot, at, view, self.steal)
+        })
     }
 
     /// Each operational drone's territory: the cells of the sweep order it has still to

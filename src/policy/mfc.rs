@@ -22,6 +22,7 @@ use crate::planning::spanning_tree::{
 };
 use crate::world::{Altitude, Drone, DronePosition, Footprint, Position, Time, WorldView};
 
+use super::crew::deployment_cell;
 use super::high_cover::{CoverAltitude, plan_targets};
 use super::tour_follower::{PlannedTours, TourFollower, TourPlan};
 
@@ -50,10 +51,7 @@ impl MultiRobotForestCoverage {
 impl TourPlan for MfcPlan {
     fn plan(&self, view: &WorldView<'_>) -> TourFollower {
         let footprint = view.info.footprint();
-        let start = view
-            .ensemble
-            .first()
-            .map_or(footprint.default_start(), |(_, s)| s.position().ground);
+        let start = deployment_cell(view);
         let drones: Vec<Drone> = view.ensemble.iter().map(|&(d, _)| d).collect();
         let edges = RefCell::new(Vec::new());
         let split = |f: &Footprint, s: Position, k: usize| forest_tours(f, s, k, &edges);

@@ -17,6 +17,7 @@ use std::cell::RefCell;
 use crate::planning::spanning_tree::{best_loop, ground_time, tree_edges};
 use crate::world::{Altitude, Drone, DronePosition, Footprint, Position, Time, WorldView};
 
+use super::crew::deployment_cell;
 use super::high_cover::{CoverAltitude, plan_targets};
 use super::tour_follower::{PlannedTours, TourFollower, TourPlan};
 
@@ -45,10 +46,7 @@ impl MultiRobotSpanningTreeCoverage {
 impl TourPlan for MstcPlan {
     fn plan(&self, view: &WorldView<'_>) -> TourFollower {
         let footprint = view.info.footprint();
-        let start = view
-            .ensemble
-            .first()
-            .map_or(footprint.default_start(), |(_, s)| s.position().ground);
+        let start = deployment_cell(view);
         let drones: Vec<Drone> = view.ensemble.iter().map(|&(d, _)| d).collect();
         let edges = RefCell::new(Vec::new());
         let split = |f: &Footprint, s: Position, k: usize| loop_segments(f, s, k, &edges);

@@ -22,6 +22,7 @@ use std::cell::RefCell;
 use crate::planning::spanning_tree::{best_loop, tree_edges};
 use crate::world::{Footprint, Position, WorldView};
 
+use super::crew::deployment_cell;
 use super::high_cover::{CoverAltitude, plan_targets};
 use super::tour_follower::{PlannedTours, TourFollower, TourPlan};
 
@@ -43,10 +44,7 @@ impl SpanningTreeCoverage {
 impl TourPlan for StcPlan {
     fn plan(&self, view: &WorldView<'_>) -> TourFollower {
         let footprint = view.info.footprint();
-        let start = view
-            .ensemble
-            .first()
-            .map_or(footprint.default_start(), |(_, s)| s.position().ground);
+        let start = deployment_cell(view);
         let edges = RefCell::new(Vec::new());
         let split = |f: &Footprint, s: Position, k: usize| both_ways(f, s, k, &edges);
         let shares = plan_targets(
