@@ -8,12 +8,13 @@
 //! Each table runs every case and reports every failing one at the end, so one broken case
 //! does not hide the others.
 
-use std::io::Read;
 use std::path::Path;
-use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use serde_json::{Value, json};
+
+mod common;
+use common::{Output, run_oprc_within};
 
 const DEADLINE: Duration = Duration::from_secs(60);
 /// The thesis's 3×3 map with a Close centre (`examples/4.env`).
@@ -24,12 +25,6 @@ const USAGE: i32 = 2;
 /// Exit code of every other error.
 const ERROR: i32 = 1;
 
-struct Output {
-    code: Option<i32>,
-    stdout: String,
-    stderr: String,
-}
-
 impl Output {
     fn describe(&self) -> String {
         format!(
@@ -39,46 +34,9 @@ impl Output {
     }
 }
 
-/// Runs `oprc ARGS` in `dir`; an `Err` when it does not finish within [`DEADLINE`] (it is
-/// killed then).
+/// Runs `oprc ARGS` in `dir`; an `Err` when it does not finish within [`DEADLINE`].
 fn run_oprc(dir: &Path, args: &[String]) -> Result<Output, String> {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_oprc"))
-        .args(args)
-        .current_dir(dir)
-        .env_remove("RUST_BACKTRACE")
-        .env_remove("RUST_LIB_BACKTRACE")
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .map_err(|e| format!("cannot start oprc: {e}"))?;
-    let drain = |mut pipe: Box<dyn Read + Send>| {
-        std::thread::spawn(move || {
-            let mut bytes = Vec::new();
-            let _ = pipe.read_to_end(&mut bytes);
-            String::from_utf8_lossy(&bytes).into_owned()
-        })
-    };
-    let stdout = drain(Box::new(child.stdout.take().expect("piped stdout")));
-    let stderr = drain(Box::new(child.stderr.take().expect("piped stderr")));
-    let started = Instant::now();
-    let status = loop {
-        match child.try_wait() {
-            Ok(Some(status)) => break status,
-            Ok(None) if started.elapsed() > DEADLINE => {
-                let _ = child.kill();
-                let _ = child.wait();
-                return Err(format!("did not finish within {DEADLINE:?}: killed"));
-            }
-            Ok(None) => std::thread::sleep(Duration::from_millis(10)),
-            Err(e) => return Err(format!("cannot wait for oprc: {e}")),
-        }
-    };
-    Ok(Output {
-        code: status.code(),
-        stdout: stdout.join().expect("stdout reader"),
-        stderr: stderr.join().expect("stderr reader"),
-    })
+    run_oprc_within(Some(dir), args, DEADLINE)
 }
 
 fn args(list: &[&str]) -> Vec<String> {

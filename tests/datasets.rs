@@ -3,13 +3,14 @@
 //! from its default start, and that one is refused — by the library and by `oprc run` — with
 //! the number of unreachable cells, never a hang or a panic.
 
-use std::io::Read;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use oprc::formats::env_file::{parse, write};
 use oprc::world::EnvError;
+
+mod common;
+use common::{Output, run_oprc_within};
 
 /// The one dataset file that is not 8-connected (its README: 14 of 500 cells unreachable).
 const DISCONNECTED: &str = "nominal/testMixed6.env";
@@ -182,50 +183,10 @@ fn every_dataset_file_but_one_is_valid_from_its_default_start() {
     );
 }
 
-struct Output {
-    code: Option<i32>,
-    stdout: String,
-    stderr: String,
-}
-
-/// Runs `oprc` with `args`, killing it and failing the test if it takes longer than
-/// [`DEADLINE`].
+/// Runs `oprc` with `args`, failing the test if it takes longer than [`DEADLINE`] (it is
+/// killed then).
 fn run_oprc(args: &[&str]) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_oprc"))
-        .args(args)
-        .env_remove("RUST_BACKTRACE")
-        .env_remove("RUST_LIB_BACKTRACE")
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("oprc starts");
-    let drain = |mut pipe: Box<dyn Read + Send>| {
-        std::thread::spawn(move || {
-            let mut bytes = Vec::new();
-            let _ = pipe.read_to_end(&mut bytes);
-            String::from_utf8_lossy(&bytes).into_owned()
-        })
-    };
-    let stdout = drain(Box::new(child.stdout.take().expect("piped stdout")));
-    let stderr = drain(Box::new(child.stderr.take().expect("piped stderr")));
-    let started = Instant::now();
-    let status = loop {
-        if let Some(status) = child.try_wait().expect("oprc can be waited for") {
-            break status;
-        }
-        if started.elapsed() > DEADLINE {
-            let _ = child.kill();
-            let _ = child.wait();
-            panic!("oprc {args:?} did not finish within {DEADLINE:?}: killed");
-        }
-        std::thread::sleep(Duration::from_millis(10));
-    };
-    Output {
-        code: status.code(),
-        stdout: stdout.join().expect("stdout reader"),
-        stderr: stderr.join().expect("stderr reader"),
-    }
+    run_oprc_within(None, args, DEADLINE).unwrap_or_else(|e| panic!("oprc {args:?}: {e}"))
 }
 
 #[test]
