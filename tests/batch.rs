@@ -562,3 +562,72 @@ fn a_map_that_does_not_parse_is_a_failed_line_and_the_batch_goes_on() {
         out.stderr
     );
 }
+
+/// `examples/python/dropout_reference.py`: with 3 drones and 300 steps without failures the
+/// work is 900 drone-steps. A failure at t = 100 (300 done) leaves 600 for 2 drones: a perfect
+/// handover ends at 400. With a second failure at 250 (another 300 done) the last 300 take
+/// the one drone left until 550.
+#[test]
+fn the_dropout_reference_script_gives_the_perfect_handover_time() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let line = |env: &str, time: u64, replay: Option<&str>| {
+        serde_json::json!({"env": env, "drones": 3, "completed": true, "time": time,
+            "replay": replay})
+        .to_string()
+    };
+    std::fs::write(
+        dir.join("base.jsonl"),
+        format!(
+            "{}\n{}\n",
+            line("a.env", 300, None),
+            line("b.env", 300, None)
+        ),
+    )
+    .unwrap();
+    let replay = |name: &str, failures: &[u64]| {
+        let failures: Vec<Value> = failures
+            .iter()
+            .map(|&t| serde_json::json!({"t": t, "drone": 1}))
+            .collect();
+        let path = dir.join(name);
+        std::fs::write(&path, serde_json::json!({"failures": failures}).to_string()).unwrap();
+        path.to_str().unwrap().to_string()
+    };
+    let (a, b) = (replay("a.json", &[100]), replay("b.json", &[100, 250]));
+    std::fs::write(
+        dir.join("drop.jsonl"),
+        format!(
+            "{}\n{}\n",
+            line("a.env", 420, Some(&a)),
+            line("b.env", 600, Some(&b))
+        ),
+    )
+    .unwrap();
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/python/dropout_reference.py");
+    let out = Command::new("python3")
+        .arg(script)
+        .args(["base.jsonl", "drop.jsonl"])
+        .current_dir(dir)
+        .output()
+        .expect("python3 runs");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // Means: without dropout 300, with dropout (420 + 600) / 2, reference (400 + 550) / 2.
+    assert!(
+        stdout.contains("mean without dropout            300.0"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("mean with dropout               510.0  (+70.0 %)"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("perfect-handover reference      475.0  (+58.3 %)"),
+        "{stdout}"
+    );
+}
