@@ -334,10 +334,11 @@ impl Plan {
         &mut self,
         k: usize,
         at: DronePosition,
-        info: &EnvironmentInfo,
+        view: &WorldView<'_>,
         params: &OnlineParams,
         strategy: &Strategy,
     ) -> Option<Action> {
+        let info = view.info;
         let footprint = info.footprint();
         // Each round either finds a goal or takes work from another drone; work only moves
         // towards idle drones, so this ends.
@@ -346,7 +347,7 @@ impl Plan {
             let goal = match goal {
                 Some(goal) => goal,
                 None => {
-                    if rebalance::take_over(self, k, at.ground, params) {
+                    if rebalance::take_over(self, k, at.ground, view, params) {
                         continue;
                     }
                     // Nothing left worth splitting: help with the endgame by covering the
@@ -456,7 +457,7 @@ impl Policy for OnlinePolicy {
             if k >= plan.agents.len() {
                 continue;
             }
-            if let Some(action) = plan.decide(k, at, view.info, &params, &strategy) {
+            if let Some(action) = plan.decide(k, at, view, &params, &strategy) {
                 actions.push((drone, action));
             }
         }

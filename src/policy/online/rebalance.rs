@@ -2,14 +2,14 @@
 //! and the whole unfinished piece of a failed drone is taken over first
 //! (<https://en.wikipedia.org/wiki/Work_stealing>).
 
-use crate::world::Position;
+use crate::planning::octile;
+use crate::world::{PatchInfo, Position, WorldView};
 
 use super::strategy::Mode;
-use super::{Agent, CLOSE_COST, OnlineParams, Plan};
+use super::{Agent, CLOSE_COST, OnlineParams, Plan, short_tour};
 
 /// Steps per cell of a row swept Low.
 const LOW_CELL_COST: u64 = 10;
-use crate::planning::octile;
 
 /// Estimated steps of work an agent still has.
 fn remaining(plan: &Plan, agent: &Agent, params: &OnlineParams) -> u64 {
@@ -23,6 +23,7 @@ pub(super) fn take_over(
     plan: &mut Plan,
     thief: usize,
     at: Position,
+    view: &WorldView<'_>,
     params: &OnlineParams,
 ) -> bool {
     let victim = (0..plan.agents.len())
@@ -60,14 +61,64 @@ pub(super) fn take_over(
         thief_agent.rows.extend(taken);
         return true;
     }
-    let n = victim_agent.close.len();
-    let keep = if orphan { 0 } else { n / 2 };
-    if keep == n {
+    let keep = if orphan {
+        0
+    } else {
+        fair_close_keep(plan, v, at, view, params)
+    };
+    let (thief_agent, victim_agent) = pick_two(&mut plan.agents, thief, v);
+    if keep == victim_agent.close.len() {
         return false;
     }
     thief_agent.close.extend(victim_agent.close.drain(keep..));
     thief_agent.toured = false;
     true
+}
+
+/// How many of live agent `v`'s Close cells it keeps, in its tour order, so that it and a
+/// thief at `at` taking the rest finish together; all of them when giving any away would not
+/// end the work sooner. Times are octile estimates along the tour: the victim's rows first,
+/// then its tour prefix; the thief's travel to the nearer end of the tail, then the tail.
+/// (Giving away half, as before, left the thief a far half and the two seldom finished
+/// together: the endgame then chased single cells.)
+fn fair_close_keep(
+    plan: &mut Plan,
+    v: usize,
+    at: Position,
+    view: &WorldView<'_>,
+    params: &OnlineParams,
+) -> usize {
+    let info = view.info;
+    let from = plan.work_end(v, view);
+    let rows_work = remaining(plan, &plan.agents[v], params)
+        - CLOSE_COST * plan.agents[v].close.len() as u64;
+    let agent = &mut plan.agents[v];
+    agent.close.retain(|&c| !info.get(c).is_some_and(PatchInfo::is_fully_observed));
+    if !agent.toured {
+        let cells: Vec<Position> = agent.close.drain(..).collect();
+        agent.close = short_tour(info, &mut plan.distance, from, &cells).into();
+        // The tour is from where the rows end: it stays right until new cells join.
+        agent.toured = agent.rows.is_empty() && agent.current.is_none();
+    }
+    let tour: Vec<Position> = agent.close.iter().copied().collect();
+    let n = tour.len();
+    // prefix[i]: the victim's time to cover tour[..i].
+    let mut prefix = vec![0; n + 1];
+    let mut here = from;
+    for (i, &c) in tour.iter().enumerate() {
+        prefix[i + 1] = prefix[i] + octile(here, c);
+        here = c;
+    }
+    let (mut best, mut best_keep) = (rows_work + prefix[n], n);
+    for keep in 0..n {
+        let inner = prefix[n] - prefix[keep + 1];
+        let travel = octile(at, tour[keep]).min(octile(at, tour[n - 1]));
+        let span = (rows_work + prefix[keep]).max(travel + inner);
+        if span < best {
+            (best, best_keep) = (span, keep);
+        }
+    }
+    best_keep
 }
 
 /// How many of live agent `v`'s rows it keeps so that it and a thief at `at` finish together
