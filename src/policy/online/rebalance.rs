@@ -40,14 +40,21 @@ pub(super) fn take_over(
         return false;
     };
     let n = plan.agents[v].rows.len();
-    // A live victim keeps the front of its rows (it is working there) and the thief takes a
-    // tail it can finish when the victim finishes the rest, its travel to the tail included;
-    // an orphan's whole piece goes when it is small, half of it otherwise so the others can
-    // share the rest.
-    let keep = match (orphan, n) {
-        (true, 0..=4) => 0,
-        (true, _) => n / 2,
-        (false, _) => fair_keep(plan, v, at, params),
+    // A live victim keeps the front of its rows (it is working there) and the thief takes
+    // the tail of its rows or of its Close tour, whichever lets the two finish sooner, the
+    // thief's travel included; an orphan's whole piece goes when it is small, half of it
+    // otherwise so the others can share the rest, and its Close cells once its rows are gone.
+    let (keep, keep_close) = if orphan {
+        (if n <= 4 { 0 } else { n / 2 }, 0)
+    } else {
+        let (rows_span, keep) = fair_keep(plan, v, at, params);
+        let (close_span, keep_close) = fair_close_keep(plan, v, at, view, params);
+        let close_len = plan.agents[v].close.len();
+        if keep < n && (keep_close == close_len || rows_span <= close_span) {
+            (keep, close_len)
+        } else {
+            (n, keep_close)
+        }
     };
     let (thief_agent, victim_agent) = pick_two(&mut plan.agents, thief, v);
     if keep < n {
@@ -61,23 +68,17 @@ pub(super) fn take_over(
         thief_agent.rows.extend(taken);
         return true;
     }
-    let keep = if orphan {
-        0
-    } else {
-        fair_close_keep(plan, v, at, view, params)
-    };
-    let (thief_agent, victim_agent) = pick_two(&mut plan.agents, thief, v);
-    if keep == victim_agent.close.len() {
+    if keep_close >= victim_agent.close.len() {
         return false;
     }
-    thief_agent.close.extend(victim_agent.close.drain(keep..));
+    thief_agent.close.extend(victim_agent.close.drain(keep_close..));
     thief_agent.toured = false;
     true
 }
 
 /// How many of live agent `v`'s Close cells it keeps, in its tour order, so that it and a
 /// thief at `at` taking the rest finish together; all of them when giving any away would not
-/// end the work sooner. Times are octile estimates along the tour: the victim's rows first,
+/// end the work sooner; with the estimated time the later of the two finishes. Times are octile estimates along the tour: the victim's rows first,
 /// then its tour prefix; the thief's travel to the nearer end of the tail, then the tail.
 /// (Giving away half, as before, left the thief a far half and the two seldom finished
 /// together: the endgame then chased single cells.)
@@ -87,7 +88,7 @@ fn fair_close_keep(
     at: Position,
     view: &WorldView<'_>,
     params: &OnlineParams,
-) -> usize {
+) -> (u64, usize) {
     let info = view.info;
     let from = plan.work_end(v, view);
     let rows_work = remaining(plan, &plan.agents[v], params)
@@ -118,13 +119,13 @@ fn fair_close_keep(
             (best, best_keep) = (span, keep);
         }
     }
-    best_keep
+    (best, best_keep)
 }
 
 /// How many of live agent `v`'s rows it keeps so that it and a thief at `at` finish together
 /// (the thief travels to the nearer end of the tail it takes); all of them when taking any
-/// tail would not end the work sooner.
-fn fair_keep(plan: &Plan, v: usize, at: Position, params: &OnlineParams) -> usize {
+/// tail would not end the work sooner; with the estimated time the later of the two finishes.
+fn fair_keep(plan: &Plan, v: usize, at: Position, params: &OnlineParams) -> (u64, usize) {
     let agent = &plan.agents[v];
     let rows = &agent.rows;
     let n = rows.len();
@@ -148,7 +149,7 @@ fn fair_keep(plan: &Plan, v: usize, at: Position, params: &OnlineParams) -> usiz
             (best, best_keep) = (span, keep);
         }
     }
-    best_keep
+    (best, best_keep)
 }
 
 /// Two distinct agents borrowed mutably at once.
