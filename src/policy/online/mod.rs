@@ -368,7 +368,9 @@ impl Plan {
 }
 
 /// A short Low tour through `cells` from `from`: nearest neighbour, then 2-opt and Or-opt
-/// over exact ground distances.
+/// over exact ground distances, then iterated local search: [`KICKS`] times, a
+/// double-bridge move (which 2-opt and Or-opt cannot undo) and the local search again,
+/// kept when shorter.
 fn short_tour(
     info: &EnvironmentInfo,
     distance: &mut GroundDistance,
@@ -381,11 +383,50 @@ fn short_tour(
     if lead {
         tour.insert(0, from);
     }
-    improve_open_tour(&mut tour, &mut |a, b| distance.between(footprint, a, b));
+    let mut dist = |a, b| distance.between(footprint, a, b);
+    improve_open_tour(&mut tour, &mut dist);
+    let mut best = open_length(&tour, &mut dist);
+    // A fixed pseudo-random sequence (an LCG): the same tour every run.
+    let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
+    let mut next = |n: usize| {
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (state >> 33) as usize % n
+    };
+    if tour.len() >= 8 {
+        for _ in 0..KICKS {
+            let n = tour.len();
+            let mut cut = [1 + next(n - 1), 1 + next(n - 1), 1 + next(n - 1)];
+            cut.sort_unstable();
+            let [a, b, c] = cut;
+            if a == b || b == c {
+                continue;
+            }
+            // A B C D -> A C B D, the first cell staying first.
+            let mut kicked = tour[..a].to_vec();
+            kicked.extend_from_slice(&tour[b..c]);
+            kicked.extend_from_slice(&tour[a..b]);
+            kicked.extend_from_slice(&tour[c..]);
+            improve_open_tour(&mut kicked, &mut dist);
+            let length = open_length(&kicked, &mut dist);
+            if length < best {
+                (best, tour) = (length, kicked);
+            }
+        }
+    }
     if lead {
         tour.remove(0);
     }
     tour
+}
+
+/// Kicks of the iterated local search in [`short_tour`].
+const KICKS: usize = 8;
+
+/// The time to fly the open tour `tour` from its first cell.
+fn open_length(tour: &[Position], dist: &mut impl FnMut(Position, Position) -> u64) -> u64 {
+    tour.windows(2).map(|w| dist(w[0], w[1])).sum()
 }
 
 /// The rows `piece` of `rows` in walking order, walked from whichever end is nearer `start`.
