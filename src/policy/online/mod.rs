@@ -8,12 +8,13 @@
 //!   window ([`strategy`]). Close cells it classifies from High join its own list. When it
 //!   turns to Low it first covers those within 3 cells (it would come back for them at the
 //!   end: on the dense maps those trips were most of the moves that covered nothing); it
-//!   covers the rest at the end with a short tour (the shared [`nearest_neighbour_tour`] and
-//!   [`improve_open_tour`] over exact ground distances).
+//!   covers the rest at the end with a short tour ([`close_tour`]: nearest neighbour, 2-opt
+//!   and Or-opt over exact ground distances, then a few double-bridge kicks).
 //! - A drone that fails leaves its unfinished rows and Close cells to the live drone whose
-//!   work ends nearest. A drone that runs out of work takes the tail of the largest remaining
-//!   piece that lets the two finish together, its travel to the tail counted ([`rebalance`]);
-//!   with nothing worth splitting it covers the nearest cell left.
+//!   work ends nearest. A drone that runs out of work takes, from the drone with the most
+//!   work left, the tail of its rows or of its Close tour, whichever lets the two finish
+//!   together soonest, its travel to the tail counted ([`rebalance`]); with nothing worth
+//!   splitting it covers the nearest cell left.
 //!
 //! All state is kept between calls and updated only for drones that wait, so a call costs
 //! little; nothing iterates a hash map and nothing is random.
@@ -24,17 +25,23 @@
 //!
 //! | drones | dropout 0 (seed 0) | dropout 0.0005 (seeds 0..8) |
 //! |---|---|---|
-//! | 1 | 11137, 2.31 | 11137, 2.31 (no failure can happen) |
-//! | 3 | 4082, 2.57 | 7234, 4.36 |
-//! | 8 | 1877, 2.44 | 2060, 2.65 |
+//! | 1 | 11096, 2.30 | 11096, 2.30 (no failure can happen) |
+//! | 3 | 4052, 2.54 | 7197, 4.33 |
+//! | 8 | 1854, 2.40 | 2037, 2.61 |
 //!
 //! Every run completes. The lower bound is weak on sparse maps (it counts a Far cell as an
-//! eighth of an action): with 3 drones the ratio is 3.04 on the 70 sparse maps (mean 3555)
-//! and 1.43 on the 29 dense ones (mean 5356). On the sparse maps the drones spend about 57 %
-//! of their time at High (4.7 steps per cell revealed: ragged rows, travel) and the rest on
-//! Close tours (about 23 steps per Close cell); covering a Close cell under the High path on
-//! the spot (Descend, Ascend) was tried and made them slower (3577 -> 3805).
+//! eighth of an action): with 3 drones the ratio is 3.01 on the 70 sparse maps (mean 3512)
+//! and 1.43 on the 29 dense ones (mean 5356). On the sparse maps the drones spend about 57
+//! % of their time at High (4.5 steps per cell revealed: ragged rows, travel) and the rest
+//! on Close tours (about 23 steps per Close cell, of which 10 cover it). Those tours are
+//! near what tours can do: a Close cell's own share of its tour (what the tour saves
+//! without it) is 7 steps on average, 31 only for a cell with no other Close cell within 2;
+//! so covering cells on the way costs more than it saves: on the spot under the High path
+//! (Descend, Ascend) made the sparse maps slower (3577 -> 3805), and a Low pass back along
+//! each 3-wide lane costs 27.6 steps per Close cell against 20.3 for one tour through them
+//! all (an offline model of the sparse maps, octile distances).
 
+mod close_tour;
 mod motion;
 mod rebalance;
 mod strategy;
@@ -48,7 +55,8 @@ use crate::world::{
 };
 
 use super::{PersistentPolicy, Policy};
-use crate::planning::{GroundDistance, improve_open_tour, nearest_neighbour_tour, octile};
+use crate::planning::{GroundDistance, octile};
+use close_tour::short_tour;
 use motion::Motion;
 use strategy::{DensityWindow, Mode, Strategy};
 use territory::{Row, balanced_cuts, lane_rows};
@@ -365,68 +373,6 @@ impl Plan {
         }
         None
     }
-}
-
-/// A short Low tour through `cells` from `from`: nearest neighbour, then 2-opt and Or-opt
-/// over exact ground distances, then iterated local search: [`KICKS`] times, a
-/// double-bridge move (which 2-opt and Or-opt cannot undo) and the local search again,
-/// kept when shorter.
-fn short_tour(
-    info: &EnvironmentInfo,
-    distance: &mut GroundDistance,
-    from: Position,
-    cells: &[Position],
-) -> Vec<Position> {
-    let footprint = info.footprint();
-    let mut tour = nearest_neighbour_tour(footprint, from, cells);
-    let lead = tour.first() != Some(&from);
-    if lead {
-        tour.insert(0, from);
-    }
-    let mut dist = |a, b| distance.between(footprint, a, b);
-    improve_open_tour(&mut tour, &mut dist);
-    let mut best = open_length(&tour, &mut dist);
-    // A fixed pseudo-random sequence (an LCG): the same tour every run.
-    let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
-    let mut next = |n: usize| {
-        state = state
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        (state >> 33) as usize % n
-    };
-    if tour.len() >= 8 {
-        for _ in 0..KICKS {
-            let n = tour.len();
-            let mut cut = [1 + next(n - 1), 1 + next(n - 1), 1 + next(n - 1)];
-            cut.sort_unstable();
-            let [a, b, c] = cut;
-            if a == b || b == c {
-                continue;
-            }
-            // A B C D -> A C B D, the first cell staying first.
-            let mut kicked = tour[..a].to_vec();
-            kicked.extend_from_slice(&tour[b..c]);
-            kicked.extend_from_slice(&tour[a..b]);
-            kicked.extend_from_slice(&tour[c..]);
-            improve_open_tour(&mut kicked, &mut dist);
-            let length = open_length(&kicked, &mut dist);
-            if length < best {
-                (best, tour) = (length, kicked);
-            }
-        }
-    }
-    if lead {
-        tour.remove(0);
-    }
-    tour
-}
-
-/// Kicks of the iterated local search in [`short_tour`].
-const KICKS: usize = 8;
-
-/// The time to fly the open tour `tour` from its first cell.
-fn open_length(tour: &[Position], dist: &mut impl FnMut(Position, Position) -> u64) -> u64 {
-    tour.windows(2).map(|w| dist(w[0], w[1])).sum()
 }
 
 /// The rows `piece` of `rows` in walking order, walked from whichever end is nearer `start`.

@@ -1,5 +1,6 @@
-//! Work stealing: a drone that runs out of work takes half of the largest remaining piece,
-//! and the whole unfinished piece of a failed drone is taken over first
+//! Work stealing: a drone that runs out of work takes the tail of the largest remaining piece
+//! (rows or Close tour) that lets the two finish together, and the unfinished piece of a
+//! failed drone is taken over first
 //! (<https://en.wikipedia.org/wiki/Work_stealing>).
 
 use crate::planning::octile;
@@ -71,7 +72,9 @@ pub(super) fn take_over(
     if keep_close >= victim_agent.close.len() {
         return false;
     }
-    thief_agent.close.extend(victim_agent.close.drain(keep_close..));
+    thief_agent
+        .close
+        .extend(victim_agent.close.drain(keep_close..));
     thief_agent.toured = false;
     true
 }
@@ -91,10 +94,12 @@ fn fair_close_keep(
 ) -> (u64, usize) {
     let info = view.info;
     let from = plan.work_end(v, view);
-    let rows_work = remaining(plan, &plan.agents[v], params)
-        - CLOSE_COST * plan.agents[v].close.len() as u64;
+    let rows_work =
+        remaining(plan, &plan.agents[v], params) - CLOSE_COST * plan.agents[v].close.len() as u64;
     let agent = &mut plan.agents[v];
-    agent.close.retain(|&c| !info.get(c).is_some_and(PatchInfo::is_fully_observed));
+    agent
+        .close
+        .retain(|&c| !info.get(c).is_some_and(PatchInfo::is_fully_observed));
     if !agent.toured {
         let cells: Vec<Position> = agent.close.drain(..).collect();
         agent.close = short_tour(info, &mut plan.distance, from, &cells).into();

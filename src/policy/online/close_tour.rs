@@ -1,0 +1,73 @@
+//! The Low tour through a drone's Close cells: the shared [`nearest_neighbour_tour`] and
+//! [`improve_open_tour`] (2-opt, Or-opt) over exact ground distances, then a few rounds of
+//! [iterated local search](https://en.wikipedia.org/wiki/Iterated_local_search): a
+//! double-bridge move, which those local moves cannot undo, and the local search again.
+//!
+//! Measured on the 99 valid nominal maps (3 drones, no dropout), the kicks shorten the mean
+//! coverage time from 4063.8 to 4052.2 (8 kicks; 150 kicks give 4037.2 but cost about
+//! 200 ms a scenario, 8 kicks about 10 ms).
+
+use crate::planning::{GroundDistance, improve_open_tour, nearest_neighbour_tour};
+use crate::world::{EnvironmentInfo, Position};
+
+/// A short Low tour through `cells` from `from`: nearest neighbour, then 2-opt and Or-opt
+/// over exact ground distances, then iterated local search: [`KICKS`] times, a
+/// double-bridge move (which 2-opt and Or-opt cannot undo) and the local search again,
+/// kept when shorter.
+pub(super) fn short_tour(
+    info: &EnvironmentInfo,
+    distance: &mut GroundDistance,
+    from: Position,
+    cells: &[Position],
+) -> Vec<Position> {
+    let footprint = info.footprint();
+    let mut tour = nearest_neighbour_tour(footprint, from, cells);
+    let lead = tour.first() != Some(&from);
+    if lead {
+        tour.insert(0, from);
+    }
+    let mut dist = |a, b| distance.between(footprint, a, b);
+    improve_open_tour(&mut tour, &mut dist);
+    let mut best = open_length(&tour, &mut dist);
+    // A fixed pseudo-random sequence (an LCG): the same tour every run.
+    let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
+    let mut next = |n: usize| {
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (state >> 33) as usize % n
+    };
+    if tour.len() >= 8 {
+        for _ in 0..KICKS {
+            let n = tour.len();
+            let mut cut = [1 + next(n - 1), 1 + next(n - 1), 1 + next(n - 1)];
+            cut.sort_unstable();
+            let [a, b, c] = cut;
+            if a == b || b == c {
+                continue;
+            }
+            // A B C D -> A C B D, the first cell staying first.
+            let mut kicked = tour[..a].to_vec();
+            kicked.extend_from_slice(&tour[b..c]);
+            kicked.extend_from_slice(&tour[a..b]);
+            kicked.extend_from_slice(&tour[c..]);
+            improve_open_tour(&mut kicked, &mut dist);
+            let length = open_length(&kicked, &mut dist);
+            if length < best {
+                (best, tour) = (length, kicked);
+            }
+        }
+    }
+    if lead {
+        tour.remove(0);
+    }
+    tour
+}
+
+/// Kicks of the iterated local search in [`short_tour`].
+const KICKS: usize = 8;
+
+/// The time to fly the open tour `tour` from its first cell.
+fn open_length(tour: &[Position], dist: &mut impl FnMut(Position, Position) -> u64) -> u64 {
+    tour.windows(2).map(|w| dist(w[0], w[1])).sum()
+}
