@@ -69,5 +69,6 @@ const KICKS: usize = 8;
 
 /// The time to fly the open tour `tour` from its first cell.
 fn open_length(tour: &[Position], dist: &mut impl FnMut(Position, Position) -> u64) -> u64 {
-    tour.windows(2).map(|w| dist(w[0], w[1])).sum()
+    tour.windows(2)
+        .fold(0, |sum: u64, w| sum.saturating_add(dist(w[0], w[1])))
 }

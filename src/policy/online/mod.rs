@@ -31,8 +31,8 @@
 //!
 //! Every run completes. The lower bound is weak on sparse maps (it counts a Far cell as an
 //! eighth of an action): with 3 drones the ratio is 3.01 on the 70 sparse maps (mean 3512)
-//! and 1.43 on the 29 dense ones (mean 5356). On the sparse maps the drones spend about 57
-//! % of their time at High (4.5 steps per cell revealed: ragged rows, travel) and the rest
+//! and 1.43 on the 29 dense ones (mean 5356). On the sparse maps the drones spend about
+//! 57 % of their time at High (4.5 steps per cell revealed: ragged rows, travel) and the rest
 //! on Close tours (about 23 steps per Close cell, of which 10 cover it). Those tours are
 //! near what tours can do: a Close cell's own share of its tour (what the tour saves
 //! without it) is 7 steps on average, 31 only for a cell with no other Close cell within 2;
