@@ -3,9 +3,10 @@
 //! [iterated local search](https://en.wikipedia.org/wiki/Iterated_local_search): a
 //! double-bridge move, which those local moves cannot undo, and the local search again.
 //!
-//! Measured on the 99 valid nominal maps (3 drones, no dropout), the kicks shorten the mean
-//! coverage time from 4063.8 to 4052.2 (8 kicks; 150 kicks give 4037.2 but cost about
-//! 200 ms a scenario, 8 kicks about 10 ms).
+//! Measured on the 99 valid nominal maps (3 drones, no dropout), 8 kicks shorten the mean
+//! coverage time from 4063.8 to 4052.2 and take the whole batch from 0.27 s to 0.59 s of
+//! wall time (median of 5); 150 kicks give 4037.2 but about 200 ms a scenario; kicks that
+//! move only nearby segments (up to 10 cells) gave 4054.8.
 
 use crate::planning::{GroundDistance, improve_open_tour, nearest_neighbour_tour};
 use crate::world::{EnvironmentInfo, Position};
