@@ -9,6 +9,7 @@ use std::sync::Arc;
 use oprc::bound::{ExactError, MAX_EXACT_CELLS, exact_optimum, lower_bound};
 use oprc::formats::env_file;
 use oprc::planning::ground_path;
+use oprc::policy::registry::registry;
 use oprc::policy::{PolicyContext, PolicySpec, build};
 use oprc::world::{
     DetailReq, Environment, NEIGHBOR_OFFSETS, Patch, Position, Scenario, ScenarioConfig, Time,
@@ -178,22 +179,28 @@ fn low_tour(env: &Environment, start: Position) -> PolicySpec {
     script(&tokens.join(" "))
 }
 
-/// On a map of Far cells one drone gains at most 8 cells per Ascend only once; then each
-/// Ascend needs an idle Descend (the Ascend count of the work bound).
+/// On a map of Far cells one drone's first Ascend sees 8 cells; with no Close cell to land
+/// on, no phase pays for more Ascends, so High moves cover the rest, at 14/5 steps a cell in
+/// open ground (a diagonal move reveals 5), more by the borders.
 #[test]
-fn far_only_maps_are_bounded_by_their_ascends() {
+fn far_only_maps_are_bounded_by_one_ascend_and_high_moves() {
     let far24 = env_file::parse(&"LLLL\n".repeat(6)).unwrap();
     let bound = lower_bound(&far24, (0, 0), 1);
-    // 23 Far cells unseen: 8 at 10/8 steps, 15 at 20/8: 10 + 37.5, rounded up.
-    assert_eq!((bound.distance, bound.work), (58, 48));
+    // 23 Far cells unseen: 8 by the Ascend (10 steps), 15 by High moves at 14/5: 10 + 42.
+    assert_eq!((bound.distance, bound.work), (58, 52));
     assert_eq!(checked_optimum(&far24, (0, 0)), 74);
     let far100 = env_file::parse(&"LLLLLLLLLL\n".repeat(10)).unwrap();
     let bound = lower_bound(&far100, (0, 0), 1);
-    assert_eq!(bound.work, 238); // 10 + 91 · 20/8 = 237.5; the action count alone gives 130
+    // 10 + the 91 cheapest prices (256 steps); the old count of Ascends gave 238.
+    assert_eq!(bound.work, 266);
     let toured = coverage_time(&far100, (0, 0), &low_tour(&far100, (0, 0)), 0).unwrap();
     assert!(bound.value() <= toured);
-    // Two drones: 16 cheap Far cells, 83 dear ones, shared: ⌈(20 + 207.5) / 2⌉.
-    assert_eq!(lower_bound(&far100, (0, 0), 2).work, 114);
+    let high_first = coverage_time(&far100, (0, 0), &PolicySpec::named("hsfp"), 0).unwrap();
+    assert!(bound.value() <= high_first);
+    // Two drones: their first Ascends from the start would see the same 8 cells, but after one
+    // Low move the second drone's sees 7 more; shared, between 130 and 132 steps each, and
+    // the next sum of 10s and 14s is 132 = 9 · 10 + 3 · 14.
+    assert_eq!(lower_bound(&far100, (0, 0), 2).work, 132);
 }
 
 /// A connected map grown cell by cell: each new cell is a neighbour of an earlier one.
@@ -249,6 +256,116 @@ proptest! {
         }
         let toured = coverage_time(&env, start, &low_tour(&env, start), 0);
         prop_assert!(toured.is_some_and(|t| optimum <= t), "Low tour {toured:?} < {optimum}");
+    }
+}
+
+/// A connected map of at most 16 cells with holes and ragged borders: the 8-connected
+/// component of a random cell in a random grid of up to 6×6 (each slot in bounds with
+/// probability 0.8), cut to its first 16 cells in breadth-first order (which keeps it
+/// connected); each cell Close with a random probability; a random start.
+fn arb_ragged_map() -> impl Strategy<Value = (Environment, Position)> {
+    (1..=6i32, 2..=6i32, 0.0..=1.0f64)
+        .prop_flat_map(|(width, height, close_probability)| {
+            let n = (width * height) as usize;
+            (
+                Just(width),
+                prop::collection::vec(prop::bool::weighted(0.8), n),
+                prop::collection::vec(prop::bool::weighted(close_probability), n),
+                0..n,
+                any::<prop::sample::Index>(),
+            )
+        })
+        .prop_map(|(width, in_bounds, close, seed, start)| {
+            let height = in_bounds.len() as i32 / width;
+            let index = |(x, y): Position| (y * width + x) as usize;
+            let first = (seed as i32 % width, seed as i32 / width);
+            let inside = |p: Position| {
+                (0..width).contains(&p.0)
+                    && (0..height).contains(&p.1)
+                    && (in_bounds[index(p)] || p == first)
+            };
+            let mut cells = vec![first];
+            let mut next = 0;
+            while next < cells.len() && cells.len() < 16 {
+                let (x, y) = cells[next];
+                next += 1;
+                for (dx, dy) in NEIGHBOR_OFFSETS {
+                    let p = (x + dx, y + dy);
+                    if cells.len() < 16 && inside(p) && !cells.contains(&p) {
+                        cells.push(p);
+                    }
+                }
+            }
+            let start = *start.get(&cells);
+            let patches = cells.iter().map(|&p| {
+                let detail = if close[index(p)] {
+                    DetailReq::Close
+                } else {
+                    DetailReq::Far
+                };
+                (p, Patch(detail))
+            });
+            (Environment::from_patches(patches).unwrap(), start)
+        })
+}
+
+/// Coverage time of `drones` drones under `spec` from `start`, with `dropout`.
+fn team_time(
+    env: &Environment,
+    start: Position,
+    spec: &PolicySpec,
+    drones: u32,
+    dropout: f64,
+) -> Option<Time> {
+    let policy = build(spec, &PolicyContext { drones, seed: 1 }).expect("policy builds");
+    let config = ScenarioConfig {
+        start: Some(start),
+        drones,
+        dropout,
+        seed: 1,
+        ..ScenarioConfig::default()
+    };
+    let (outcome, _) = Scenario::new(Arc::new(env.clone()), policy, &config)
+        .expect("valid scenario")
+        .run();
+    outcome.completed.then_some(outcome.time)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 256,
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
+
+    /// On ragged maps with holes: the bound for one drone is at most the exact optimum, and
+    /// the bound for N = 1..4 drones is at most what every registered policy achieves with N
+    /// drones, with and without failures; more drones never raise the bound.
+    #[test]
+    fn bound_is_below_the_optimum_and_every_policy_on_ragged_maps(
+        (env, start) in arb_ragged_map()
+    ) {
+        let optimum = exact_optimum(&env, start).expect("small connected map").time;
+        let one = lower_bound(&env, start, 1);
+        prop_assert!(one.value() <= optimum, "bound {one:?} > optimum {optimum}");
+        let mut previous = one.value();
+        for drones in 1..=4 {
+            let bound = lower_bound(&env, start, drones).value();
+            prop_assert!(bound <= previous, "{drones} drones: bound {bound} > {previous}");
+            previous = bound;
+            for entry in registry().iter().filter(|e| e.name != "script") {
+                for dropout in [0.0, 0.05] {
+                    let spec = PolicySpec::named(entry.name);
+                    if let Some(t) = team_time(&env, start, &spec, drones, dropout) {
+                        prop_assert!(
+                            bound <= t,
+                            "{} with {drones} drones, dropout {dropout}: {t} < bound {bound}",
+                            entry.name
+                        );
+                    }
+                }
+            }
+        }
     }
 }
 

@@ -7,27 +7,84 @@
 //!   one of its neighbours for a Far cell. All drones start together at Low over the start, so
 //!   that moment is the shortest time from the start to such a position (Dijkstra over ground
 //!   cell × altitude). The coverage time is at least the latest such moment over all cells.
-//! - **Work.** Sort the actions that can happen before coverage ends into disjoint kinds: a
-//!   Low move covers at most its destination, one cell, Close or Far; a Descend lands on the
-//!   cell the drone was just High over, which it saw then, so it covers at most that cell and
-//!   only if it is Close; an Ascend covers at most the 8 cells around one already seen, all
-//!   Far; a High move at most 5 Far cells (3 if cardinal); Hover nothing. Every covering
-//!   action takes at least 10 steps. Let C and F count the Close and Far cells not seen at
-//!   deployment. Two counts follow:
-//!   - **actions**: each Close cell needs its own action and at most 8 Far cells share one, so
-//!     at least `C + ⌈F / 8⌉` actions must complete; the N drones act in parallel, so one of
-//!     them completes at least `⌈(C + ⌈F / 8⌉) / N⌉` actions, taking 10 steps each;
-//!   - **Ascends**: a drone's vertical moves alternate, starting with an Ascend, so the N
-//!     drones make at most N more Ascends than Descends, and at most C Descends cover a Close
-//!     cell: every Ascend beyond the first `k = C + N` needs a Descend that covers nothing.
-//!     Per Far cell, then, the first `8k` cost at least 10/8 steps (an Ascend each 8), the rest
-//!     at least 20/8 (an Ascend and its idle Descend; a High move costs at least 14/5, a Low
-//!     move 10). The drones' busy times add up to at most N times the coverage time T, so
-//!     `N · T ≥ 10 C + 10/8 · min(F, 8k) + 20/8 · max(0, F − 8k)`.
+//! - **Work** (below): the drones' busy times add up to at most N times the coverage time,
+//!   and covering the map needs at least a certain total of them.
 //!
-//!   The work bound is the larger of the two. The second one matters on maps with few Close
-//!   cells, where a single drone cannot cover Far cells 8 per Ascend for long.
+//! # The work bound
+//!
+//! Take any run that covers the map at time T. A drone observes something new only when an
+//! action completes (while acting it is at its origin, which it saw on arriving there), and
+//! Hover changes nothing. Give every cell other than the start (seen at deployment) to the
+//! first completed action that makes it FullyObserved, one action if several complete at
+//! once. Each drone is busy (in an action other than Hover) at most T steps, so the busy
+//! times of all actions that complete by T add up to at most N · T. Let C and F count the
+//! Close and Far cells other than the start; 3×3(p) is the block a drone High over p sees.
+//!
+//! 1. **Low actions.** A Low move or a Descend (*Low action*, 10 steps or more) ends Low over
+//!    one cell, the only cell it can cover. A Descend lands where the drone was just High,
+//!    seen then, so it covers at most a Close cell. Seeing a Close cell from High only
+//!    Classifies it, so every Close cell needs a Low action of its own: there are C + X Low
+//!    actions, X ≥ 0 of them covering no Close cell, and at most X Far cells are covered Low.
+//! 2. **High moves.** A drone moving High from p to q saw 3×3(p) when it arrived over p, so
+//!    the move covers at most new(p → q): the Far cells other than the start in 3×3(q) and not
+//!    in 3×3(p) (at most 3 for a cardinal move, 5 for a diagonal one; fewer by the borders).
+//!    Price each Far cell c at π(c), the least `duration / |new(p → q)|` over the moves whose
+//!    new set holds c (none: the cell must be covered otherwise). The cells a move covers cost
+//!    at most its duration together, so the High moves take at least the sum of π over the
+//!    cells they cover. In open ground π is 14/5 (a diagonal move, 5 cells in 14 steps); by
+//!    ragged borders, in corridors and stubs it is larger.
+//! 3. **Ascends.** An Ascend over q covers at most the Far cells of 3×3(q) but q, seen Low.
+//!    A drone's vertical moves alternate, Ascend first, so with A Ascends and D Descends,
+//!    `D ≤ A ≤ D + N`; hence `A ≤ C + X + N`.
+//!    - *Capacity.* The drones' first Ascends straight from the start (no Low move before)
+//!      all see the same 8 cells. Every other Ascend comes after a Low move from a cell m
+//!      next to q, seen Low: at most 7 cells. So A Ascends cover at most `7 A + 1` cells.
+//!    - *Budget.* Call a drone's Low actions between two Ascends a *phase*: the first from
+//!      deployment, each other one beginning with a Descend. An Ascend ending a phase that
+//!      began with a Descend over p (3×3(p) seen from High) after k Low moves covers nothing
+//!      if k = 0 (q = p); at most |3×3(q) \ 3×3(p)| ≤ 5 if k = 1 (q next to p); at most 7 if
+//!      k ≥ 2: never more than 5/2 per Low action of its phase (k + 1 of them). A first
+//!      Ascend after k ≥ 1 Low moves covers at most 7, using one Low action or more. If some
+//!      drone's first Ascend is straight from the start (8 cells), at most N − 1 are of that
+//!      kind. With L = C + X Low actions in all, Ascends cover at most
+//!      `8 + 9/2 · min(L, N − 1) + 5/2 · L` cells (at most: N − 1 drones ascend first after
+//!      one Low move each, 7 cells instead of 5/2, one from the start, and the rest 5/2 per
+//!      Low action).
+//! 4. **Separate Close cells.** Group the Close cells other than the start into κ
+//!    8-connected components. In a phase, a *run* is a maximal sequence of consecutive Low
+//!    actions each covering a Close cell; consecutive cells of a run are neighbours, so a run
+//!    stays in one component, and every component holds a run. Between two consecutive runs
+//!    of a phase in different components at walking distance d, the drone lands on at least
+//!    d − 1 cells, with Low actions covering no Close cell (counted in X). Join the
+//!    components of consecutive runs of each phase: there are at most `N + D ≤ N + A`
+//!    phases, so these joins form a graph with at most N + A connected parts, which holds a
+//!    forest of at least κ − N − A joins. Hence `X ≥ G(κ − N − A)`, G(k) the least total
+//!    weight of k edges of a forest over the components weighed d − 1 — the k cheapest
+//!    edges of a minimum spanning tree (`separation.rs` computes them).
+//! 5. **The total.** Busy time ≥ `10 (C + X) + 10 A + Σ π` over the Far cells High moves
+//!    cover, with every Far cell covered Low (at most X), by an Ascend (at most
+//!    `min(7 A + 1, budget(C + X))`) or by a High move. For given X and A the least sum leaves
+//!    the cheapest cells to the High moves. The work bound takes the least total over every
+//!    X in 0..=F (more Low actions than Far cells never help) and A in
+//!    `max(0, κ − N − k(X))..=C + X + N`, k(X) the most joins X landings pay for. For fixed X
+//!    the total is convex in A (each further Ascend frees the dearest cells left, at most 7,
+//!    each priced at least 14/5 steps, 7 of which outweigh its 10 steps), so only the least
+//!    allowed A and the two around the one that reaches the Ascend limit need trying.
+//! 6. **Per drone.** The busiest drone is busy at least the total / N, and its busy time is
+//!    a sum of 10s and 14s: the next such sum at least total / N is a bound. So is the old
+//!    count: every action covers at most one Close cell or 8 Far ones, so one drone completes
+//!    at least `⌈(C + ⌈F / 8⌉) / N⌉` actions of 10 steps or more.
+//!
+//! All prices are kept in sixtieths of a step (10 or 14 over 1 to 5 cells is whole then), so
+//! the bound is exact integer arithmetic, rounded up only at the end.
+//!
+//! The argument leaves out what a tour costs: flying High between Close cells over cells
+//! already seen, a Descend onto a Close cell far from the others followed by an Ascend that
+//! sees nothing new when the drone's neighbours were covered, Low moves over seen cells. So on
+//! sparse maps the good policies still take about twice the bound.
 mod exact;
+mod separation;
+mod work;
 
 pub use exact::{ExactError, ExactOptimum, MAX_EXACT_CELLS, exact_optimum};
 
@@ -68,7 +125,6 @@ pub fn lower_bound(env: &Environment, start: Position, drones: u32) -> LowerBoun
     let field = DistanceField::new(footprint, at(start, Altitude::Low), true);
     let reach = |p: DronePosition| field.time_to(p).unwrap_or(Time::MAX);
     let mut distance = 0;
-    let (mut close, mut far) = (0u64, 0u64);
     for (pos, Patch(detail)) in env.patches() {
         if pos == start {
             continue; // seen from Low at deployment
@@ -83,20 +139,9 @@ pub fn lower_bound(env: &Environment, start: Position, drones: u32) -> LowerBoun
                 .unwrap_or(Time::MAX),
         };
         distance = distance.max(earliest);
-        match detail {
-            DetailReq::Close => close += 1,
-            DetailReq::Far => far += 1,
-        }
     }
-    let drones = u64::from(drones.max(1));
-    let actions = close + far.div_ceil(8);
-    let by_actions = 10 * actions.div_ceil(drones);
-    // In quarter steps, so every cost per Far cell is whole: 5 for the cheap, 10 for the rest.
-    let cheap = far.min(8 * (close + drones));
-    let quarters = 40 * close + 5 * cheap + 10 * (far - cheap);
-    let by_ascends = quarters.div_ceil(4 * drones);
     LowerBound {
         distance,
-        work: by_actions.max(by_ascends),
+        work: work::work_bound(env, start, drones),
     }
 }

@@ -1,0 +1,277 @@
+//! The work bound: the least total busy time of any way to cover the map, over the drones.
+//!
+//! The argument is in the documentation of [`super`]; this file computes it. Every time is
+//! kept in sixtieths of a step, so that every price (10 or 14 steps over 1 to 5 cells) is a
+//! whole number and the result does not depend on floating point.
+
+use super::separation::close_separation;
+use crate::world::{DetailReq, Environment, NEIGHBOR_OFFSETS, Patch, Position, Time};
+
+/// A step between cells, or a cell relative to another.
+type Offset = (i32, i32);
+
+/// Sixtieths of a step in one step.
+const UNIT: u64 = 60;
+/// A Low move, a Descend or an Ascend: 10 steps.
+const ACTION: u64 = 10 * UNIT;
+
+/// What the work bound needs to know about a map, in the terms of the argument.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(super) struct WorkInput {
+    /// C: Close cells other than the start.
+    pub close: u64,
+    /// κ: 8-connected components of those Close cells.
+    pub components: u64,
+    /// Landings between components (walking distance − 1) on a minimum spanning tree of
+    /// the components, ascending.
+    pub tree_weights: Vec<u64>,
+    /// π(c) in sixtieths for every Far cell other than the start, ascending; `None` for a
+    /// cell that no High move reveals, after the priced ones.
+    pub prices: Vec<Option<u64>>,
+}
+
+impl WorkInput {
+    pub fn new(env: &Environment, start: Position) -> WorkInput {
+        let separation = close_separation(env, start);
+        let close = env
+            .patches()
+            .filter(|&(p, Patch(d))| p != start && d == DetailReq::Close)
+            .count() as u64;
+        let mut prices = high_move_prices(env, start);
+        prices.sort_unstable_by_key(|price| price.unwrap_or(u64::MAX));
+        WorkInput {
+            close,
+            components: separation.components as u64,
+            tree_weights: separation.tree_weights,
+            prices,
+        }
+    }
+}
+
+/// π(c) for every Far cell c other than the start (in footprint order): the least
+/// duration / |new(A)| over the High moves A that reveal c, where new(A) is the Far cells
+/// other than the start in the destination's 3×3 block and not in the origin's.
+fn high_move_prices(env: &Environment, start: Position) -> Vec<Option<u64>> {
+    let footprint = env.footprint();
+    let grid = footprint.grid();
+    let far_at = |p: Position| p != start && env.patch(p) == Some(Patch(DetailReq::Far));
+    let far: Vec<bool> = (0..grid.len()).map(|i| far_at(grid.position(i))).collect();
+    let is_far = |p: Position| grid.index(p).is_some_and(|i| far[i]);
+    // For each move offset, the offsets from its origin of the cells its destination's block
+    // adds: 3 for a cardinal move, 5 for a diagonal one.
+    let added: Vec<(Offset, Vec<Offset>)> = NEIGHBOR_OFFSETS
+        .iter()
+        .map(|&(dx, dy)| {
+            let cells = (-2..=2)
+                .flat_map(|ox| (-2..=2).map(move |oy| (ox, oy)))
+                .filter(|&(ox, oy)| {
+                    (ox - dx).abs() <= 1 && (oy - dy).abs() <= 1 && ox.abs().max(oy.abs()) > 1
+                })
+                .collect();
+            ((dx, dy), cells)
+        })
+        .collect();
+    let mut price: Vec<Option<u64>> = vec![None; grid.len()];
+    for &(x, y) in footprint.positions() {
+        for ((dx, dy), cells) in &added {
+            if !footprint.contains((x + dx, y + dy)) {
+                continue;
+            }
+            let new = || {
+                cells
+                    .iter()
+                    .filter_map(move |&(ox, oy)| grid.index((x + ox, y + oy)))
+                    .filter(|&i| far[i])
+            };
+            let count = new().count() as u64;
+            if count == 0 {
+                continue;
+            }
+            let duration = if *dx == 0 || *dy == 0 { 10 } else { 14 };
+            let per_cell = duration * UNIT / count;
+            for i in new() {
+                price[i] = Some(price[i].map_or(per_cell, |p| p.min(per_cell)));
+            }
+        }
+    }
+    footprint
+        .positions()
+        .iter()
+        .filter(|&&p| is_far(p))
+        .map(|&p| price[grid.index(p).expect("in bounds")])
+        .collect()
+}
+
+/// The most Far cells that Ascends can reveal when the drones make `low` Low-ending actions
+/// (Low moves and Descends) in all: `8 + 4.5 · min(low, drones − 1) + 2.5 · low`, rounded down.
+fn ascend_budget(low: u64, drones: u64) -> u64 {
+    (16 + 9 * low.min(drones - 1) + 5 * low) / 2
+}
+
+/// The most Far cells that `ascends` Ascends can reveal: 8 for those from the start without a
+/// Low move first (they all see the same ring), 7 for every other.
+fn ascend_capacity(ascends: u64) -> u64 {
+    if ascends == 0 { 0 } else { 7 * ascends + 1 }
+}
+
+/// The least total busy time, in sixtieths of a step, of `drones` drones covering the map.
+///
+/// It minimises over X (Low-ending actions that cover no Close cell) and A (Ascends):
+/// `10 (C + X) + 10 A + Σ π` over the Far cells left to High moves — the cheapest ones, after
+/// X cells covered Low and up to `min(capacity(A), budget(C + X))` revealed by Ascends —
+/// subject to `X ≥ G(κ − drones − A)` (G(k): the k cheapest spanning tree weights) and
+/// `A ≤ C + X + drones`. `None` only if no choice covers every Far cell.
+pub(super) fn least_busy_time(input: &WorkInput, drones: u64) -> Option<u64> {
+    let drones = drones.max(1);
+    let far = input.prices.len() as u64;
+    // high_cost[m]: the m cheapest prices; cells without a price cannot be left to High moves.
+    let mut high_cost = vec![0u64];
+    for price in input.prices.iter().map_while(|p| *p) {
+        high_cost.push(high_cost.last().expect("starts with 0") + price);
+    }
+    // forest[k] = G(k), for k = 0..κ − 1.
+    let mut forest = vec![0u64];
+    for &w in &input.tree_weights {
+        forest.push(forest.last().expect("starts with 0") + w);
+    }
+    let mut best: Option<u64> = None;
+    let mut joined = 0; // the most tree edges X landings can pay for: max k with G(k) ≤ X
+    for extra in 0..=far {
+        while joined + 1 < forest.len() && forest[joined + 1] <= extra {
+            joined += 1;
+        }
+        let low = input.close + extra;
+        // Each drone starts one phase; every other phase begins with a Descend, after an Ascend.
+        let min_ascends = input
+            .components
+            .saturating_sub(joined as u64)
+            .saturating_sub(drones);
+        let max_ascends = low + drones;
+        if min_ascends > max_ascends {
+            continue;
+        }
+        let wanted = ascend_budget(low, drones).min(far - extra);
+        let filling = match wanted {
+            0 => 0,
+            w => (w - 1).div_ceil(7).max(1),
+        };
+        let candidates = [min_ascends, filling.saturating_sub(1), filling];
+        for ascends in candidates.map(|a| a.clamp(min_ascends, max_ascends)) {
+            let revealed = ascend_capacity(ascends).min(wanted);
+            let left = (far - extra - revealed) as usize;
+            let Some(&high) = high_cost.get(left) else {
+                continue;
+            };
+            let total = ACTION * (low + ascends) + high;
+            best = Some(best.map_or(total, |b| b.min(total)));
+        }
+    }
+    best
+}
+
+/// The work bound in whole steps: the busiest drone's share of the least busy time, made a
+/// sum of action durations, and never less than the action count gives.
+pub(super) fn work_bound(env: &Environment, start: Position, drones: u32) -> Time {
+    let drones = u64::from(drones.max(1));
+    let input = WorkInput::new(env, start);
+    let busy = least_busy_time(&input, drones).expect("Low moves can cover every Far cell");
+    let share = busy.div_ceil(UNIT * drones);
+    let far = input.prices.len() as u64;
+    let by_actions = 10 * (input.close + far.div_ceil(8)).div_ceil(drones);
+    at_least_a_busy_time(share).max(by_actions)
+}
+
+/// The least sum of action durations (10 or 14 steps each; Hover takes no busy time worth
+/// counting here) that is at least `steps`: a drone busy for at least `steps` is busy for
+/// one of these. Five 14s make seven 10s, so at most four 14s are needed.
+fn at_least_a_busy_time(steps: u64) -> u64 {
+    (0..=4u64)
+        .map(|fourteens| {
+            let rest = steps.saturating_sub(14 * fourteens);
+            14 * fourteens + 10 * rest.div_ceil(10)
+        })
+        .min()
+        .expect("five choices")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::formats::env_file::parse;
+
+    /// The same minimum by trying every A for every X: the three candidates of
+    /// `least_busy_time` rest on its cost being convex in A.
+    fn least_busy_time_by_trying_all(input: &WorkInput, drones: u64) -> Option<u64> {
+        let far = input.prices.len() as u64;
+        let mut best: Option<u64> = None;
+        for extra in 0..=far + 2 {
+            let low = input.close + extra;
+            for ascends in 0..=low + drones {
+                let k = input.components.saturating_sub(drones + ascends) as usize;
+                let needed: u64 = input.tree_weights.iter().take(k).sum();
+                if needed > extra {
+                    continue;
+                }
+                let revealed = ascend_capacity(ascends)
+                    .min(ascend_budget(low, drones))
+                    .min(far.saturating_sub(extra));
+                let left = far.saturating_sub(extra + revealed) as usize;
+                if input.prices[..left].iter().any(Option::is_none) {
+                    continue;
+                }
+                let high: u64 = input.prices[..left].iter().map(|p| p.unwrap()).sum();
+                let total = ACTION * (low + ascends) + high;
+                best = Some(best.map_or(total, |b| b.min(total)));
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn busy_times_are_sums_of_10_and_14() {
+        let sums: Vec<u64> = (0..=50).map(at_least_a_busy_time).collect();
+        let mut expected = vec![0];
+        for steps in 1..=50u64 {
+            let representable = |s: u64| (0..=s / 14).any(|b| (s - 14 * b).is_multiple_of(10));
+            expected.push((steps..).find(|&s| representable(s)).unwrap());
+        }
+        assert_eq!(sums, expected);
+        assert_eq!(at_least_a_busy_time(45), 48);
+    }
+
+    #[test]
+    fn prices_are_least_over_the_high_moves_that_reveal_a_cell() {
+        // A 1×5 strip: a High move along it reveals one cell, in 10 steps (600 sixtieths):
+        // x + 2 moving East from x, x − 2 moving West (so (1,0) from (3,0) to (2,0)).
+        let strip = parse("LLLLL").unwrap();
+        let input = WorkInput::new(&strip, (0, 0));
+        assert_eq!(input.prices, vec![Some(600); 4]);
+        let open = parse(&"LLLLLLL\n".repeat(7)).unwrap();
+        let input = WorkInput::new(&open, (0, 0));
+        // Inside open ground a diagonal move reveals 5 cells in 14 steps: 14/5 steps each.
+        assert_eq!(input.prices[0], Some(168));
+    }
+
+    #[test]
+    fn the_fast_minimum_equals_trying_every_choice() {
+        let maps = [
+            "LLL\nLHL\nLLL",
+            "LLLL\nLLLL\nLLLL\nLLLL\nLLLL\nLLLL",
+            "HLLLH\nLLLLL\nLLHLL\nLLLLL\nHLLLH",
+            "H L H L H\nLLLLLLLLL\nH L H L H",
+            "LLLLLLLLLLLLLLLL\nHLLLLLLHLLLLLLLH",
+            "HHLLHHLLLL\nLLLLLLLLLL\nLHLLLLLHLL\nLLLLHLLLLL\nLLLLLLLLLH",
+        ];
+        for text in maps {
+            let env = parse(text).unwrap();
+            let input = WorkInput::new(&env, (0, 0));
+            for drones in 1..=5 {
+                assert_eq!(
+                    least_busy_time(&input, drones),
+                    least_busy_time_by_trying_all(&input, drones),
+                    "{text:?} with {drones} drones"
+                );
+            }
+        }
+    }
+}
