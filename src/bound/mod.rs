@@ -37,8 +37,9 @@
 //!    A drone's vertical moves alternate, Ascend first, so with A Ascends and D Descends,
 //!    `D ≤ A ≤ D + N`; hence `A ≤ C + X + N`.
 //!    - *Capacity.* The drones' first Ascends straight from the start (no Low move before)
-//!      all see the same 8 cells. Every other Ascend comes after a Low move from a cell m
-//!      next to q, seen Low: at most 7 cells. So A Ascends cover at most `7 A + 1` cells.
+//!      all see the same 8 cells. Every other Ascend comes either right after a Descend over
+//!      q (nothing new: 3×3(q) was seen from High) or after a Low move from a cell m next to
+//!      q, seen Low: at most 7 cells. So A Ascends cover at most `7 A + 1` cells.
 //!    - *Budget.* Call a drone's Low actions between two Ascends a *phase*: the first from
 //!      deployment, each other one beginning with a Descend. An Ascend ending a phase that
 //!      began with a Descend over p (3×3(p) seen from High) after k Low moves covers nothing
