@@ -51,6 +51,15 @@
 //!      `8 + 9/2 · min(L, N − 1) + 5/2 · L` cells (at most: N − 1 drones ascend first after
 //!      one Low move each, 7 cells instead of 5/2, one from the start, and the rest 5/2 per
 //!      Low action).
+//!    - *Budget with diagonals.* A diagonal Low move takes 14 steps, 4 more than step 1
+//!      charges, and the 5 cells above need one (a cardinal move leaves |3×3(q) \ 3×3(p)|
+//!      = 3). Every cell the drone visited Low in the phase is seen, so with δ diagonal moves
+//!      among the k: k = 1 gives at most 3 (δ = 0) or 5 (δ = 1); k = 2 reaches at most
+//!      Chebyshev distance 2: offsets (2, 0) or less leave at most 5, (2, 1) (δ ≥ 1) at most
+//!      6, (2, 2) (δ = 2) at most 7; k ≥ 3 at most 7. Each case is at most
+//!      `7/4 · (k + 1) + 3/2 · δ`. Summed as above, with δ diagonal Low moves in all (δ ≤ L),
+//!      Ascends cover at most `8 + 21/4 · min(L, N − 1) + 7/4 · L + 3/2 · δ` cells, and the
+//!      diagonals cost `4 δ` steps more.
 //! 4. **Separate Close cells.** Group the Close cells other than the start into κ
 //!    8-connected components. In a phase, a *run* is a maximal sequence of consecutive Low
 //!    actions each covering a Close cell; consecutive cells of a run are neighbours, so a run
@@ -71,13 +80,22 @@
 //!    the total is convex in A (each further Ascend frees the dearest cells left, at most 7,
 //!    each priced at least 14/5 steps, 7 of which outweigh its 10 steps), so only the least
 //!    allowed A and the two around the one that reaches the Ascend limit need trying.
+//!
+//!    A second total adds the diagonals: `10 (C + X) + 10 A + 4 δ + Σ π`, the cells by
+//!    Ascends limited by both budgets and the capacity. It is minimised over X and over y,
+//!    the number of cells Ascends cover, letting A and δ be the least fractions that allow
+//!    y (`y / 8`, then `(y − 1) / 7` Ascends, never fewer than the components need; δ from
+//!    the second budget): a fraction can only lower the minimum, so it stays a bound, and
+//!    each term is convex in y, so a binary search finds the least. The busy time is at
+//!    least the larger of the two totals.
 //! 6. **Per drone.** The busiest drone is busy at least the total / N, and its busy time is
 //!    a sum of 10s and 14s: the next such sum at least total / N is a bound. So is the old
 //!    count: every action covers at most one Close cell or 8 Far ones, so one drone completes
 //!    at least `⌈(C + ⌈F / 8⌉) / N⌉` actions of 10 steps or more.
 //!
-//! All prices are kept in sixtieths of a step (10 or 14 over 1 to 5 cells is whole then), so
-//! the bound is exact integer arithmetic, rounded up only at the end.
+//! All prices are kept in sixtieths of a step (10 or 14 over 1 to 5 cells is whole then), the
+//! second total in 56ths of those (an eighth or a seventh of an Ascend, a sixth of a
+//! diagonal's 4 steps), so the bound is exact integer arithmetic, rounded up only at the end.
 //!
 //! The argument leaves out what a tour costs: flying High between Close cells over cells
 //! already seen, a Descend onto a Close cell far from the others followed by an Ascend that
@@ -118,7 +136,8 @@ impl LowerBound {
 /// // The far corner is seen no earlier than High over the centre: NE and Ascend, 24 steps,
 /// // which is the optimum (thesis section 3.1.1).
 /// assert_eq!(bound.distance, 24);
-/// assert_eq!(bound.work, 20); // the Close centre and ⌈7 / 8⌉ view of the Far cells
+/// // The Close centre takes a Low action (10 steps), one Ascend sees the 7 other Far cells.
+/// assert_eq!(bound.work, 20);
 /// ```
 pub fn lower_bound(env: &Environment, start: Position, drones: u32) -> LowerBound {
     let footprint = env.footprint();

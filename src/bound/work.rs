@@ -124,28 +124,10 @@ fn ascend_capacity(ascends: u64) -> u64 {
 pub(super) fn least_busy_time(input: &WorkInput, drones: u64) -> Option<u64> {
     let drones = drones.max(1);
     let far = input.prices.len() as u64;
-    // high_cost[m]: the m cheapest prices; cells without a price cannot be left to High moves.
-    let mut high_cost = vec![0u64];
-    for price in input.prices.iter().map_while(|p| *p) {
-        high_cost.push(high_cost.last().expect("starts with 0") + price);
-    }
-    // forest[k] = G(k), for k = 0..κ − 1.
-    let mut forest = vec![0u64];
-    for &w in &input.tree_weights {
-        forest.push(forest.last().expect("starts with 0") + w);
-    }
+    let high_cost = high_costs(input);
     let mut best: Option<u64> = None;
-    let mut joined = 0; // the most tree edges X landings can pay for: max k with G(k) ≤ X
-    for extra in 0..=far {
-        while joined + 1 < forest.len() && forest[joined + 1] <= extra {
-            joined += 1;
-        }
+    for (extra, min_ascends) in fewest_ascends(input, drones) {
         let low = input.close + extra;
-        // Each drone starts one phase; every other phase begins with a Descend, after an Ascend.
-        let min_ascends = input
-            .components
-            .saturating_sub(joined as u64)
-            .saturating_sub(drones);
         let max_ascends = low + drones;
         if min_ascends > max_ascends {
             continue;
@@ -169,13 +151,117 @@ pub(super) fn least_busy_time(input: &WorkInput, drones: u64) -> Option<u64> {
     best
 }
 
+/// `high_cost[m]`: the sum of the m cheapest prices. Cells without a price cannot be left to
+/// High moves, so there are only as many entries as priced cells, plus one.
+fn high_costs(input: &WorkInput) -> Vec<u64> {
+    let mut high_cost = vec![0u64];
+    for price in input.prices.iter().map_while(|p| *p) {
+        high_cost.push(high_cost.last().expect("starts with 0") + price);
+    }
+    high_cost
+}
+
+/// For every X in 0..=F, the fewest Ascends the Close components allow:
+/// `max(0, κ − drones − k)`, k the most spanning tree edges X landings pay for (G(k) ≤ X).
+/// Each drone starts one phase; every other phase begins with a Descend, after an Ascend.
+fn fewest_ascends(input: &WorkInput, drones: u64) -> impl Iterator<Item = (u64, u64)> + '_ {
+    let far = input.prices.len() as u64;
+    let mut forest = vec![0u64]; // forest[k] = G(k), for k = 0..κ − 1
+    for &w in &input.tree_weights {
+        forest.push(forest.last().expect("starts with 0") + w);
+    }
+    let mut joined = 0;
+    (0..=far).map(move |extra| {
+        while joined + 1 < forest.len() && forest[joined + 1] <= extra {
+            joined += 1;
+        }
+        let fewest = input
+            .components
+            .saturating_sub(joined as u64)
+            .saturating_sub(drones);
+        (extra, fewest)
+    })
+}
+
+/// The relaxed busy time is kept in 56ths of a sixtieth: an eighth or a seventh of an
+/// Ascend and a sixth of a diagonal's extra 4 steps are whole then.
+const RELAXED: u64 = 56;
+
+/// The most Far cells, in quarters, that Ascends can reveal when the drones make `low` Low
+/// actions, `diagonals` of them diagonal Low moves: `8 + 21/4 · min(low, drones − 1) +
+/// 7/4 · low + 3/2 · diagonals`; this is the part without the diagonals.
+fn ascend_budget_quarters(low: u64, drones: u64) -> u64 {
+    32 + 21 * low.min(drones - 1) + 7 * low
+}
+
+/// The least total busy time, in 56ths of a sixtieth, when diagonal Low moves are counted at
+/// their 14 steps (step 3 of the argument, second budget), with A and the number of
+/// diagonals allowed to be fractions (which can only lower the minimum).
+///
+/// For each X the cost is a function of y, the cells Ascends reveal: the Low actions,
+/// `600 · max(A_min, y / 8 or (y − 1) / 7)` for the Ascends, `240 · (4 y − budget) / 6`
+/// for the diagonals the budget needs, and the cheapest `F − X − y` prices. Each part is
+/// convex in y (the prices freed are the dearest left), so a binary search on the step
+/// from y to y + 1 finds the least.
+pub(super) fn least_busy_time_with_diagonals(input: &WorkInput, drones: u64) -> Option<u64> {
+    let drones = drones.max(1);
+    let far = input.prices.len() as u64;
+    let high_cost = high_costs(input);
+    let priced = high_cost.len() as u64 - 1;
+    let mut best: Option<u64> = None;
+    for (extra, min_ascends) in fewest_ascends(input, drones) {
+        let low = input.close + extra;
+        if min_ascends > low + drones {
+            continue;
+        }
+        let left = far - extra;
+        let base = ascend_budget_quarters(low, drones);
+        let most = left
+            .min(ascend_budget(low, drones))
+            .min((base + 6 * low) / 4)
+            .min(ascend_capacity(low + drones));
+        let fewest = left.saturating_sub(priced);
+        if fewest > most {
+            continue;
+        }
+        let cost = |revealed: u64| {
+            let ascends = if revealed <= 8 {
+                7 * revealed
+            } else {
+                8 * (revealed - 1)
+            };
+            RELAXED * ACTION * low
+                + ACTION * ascends.max(RELAXED * min_ascends)
+                + 40 * RELAXED * (4 * revealed).saturating_sub(base)
+                + RELAXED * high_cost[(left - revealed) as usize]
+        };
+        // The least y in fewest..most whose next step does not lower the cost.
+        let (mut lo, mut hi) = (fewest, most);
+        while lo < hi {
+            let mid = lo + (hi - lo) / 2;
+            if cost(mid + 1) >= cost(mid) {
+                hi = mid;
+            } else {
+                lo = mid + 1;
+            }
+        }
+        let total = cost(lo);
+        best = Some(best.map_or(total, |b| b.min(total)));
+    }
+    best
+}
+
 /// The work bound in whole steps: the busiest drone's share of the least busy time, made a
 /// sum of action durations, and never less than the action count gives.
 pub(super) fn work_bound(env: &Environment, start: Position, drones: u32) -> Time {
     let drones = u64::from(drones.max(1));
     let input = WorkInput::new(env, start);
     let busy = least_busy_time(&input, drones).expect("Low moves can cover every Far cell");
-    let share = busy.div_ceil(UNIT * drones);
+    let with_diagonals =
+        least_busy_time_with_diagonals(&input, drones).expect("Low moves can cover every Far cell");
+    let share = (RELAXED * busy)
+        .max(with_diagonals)
+        .div_ceil(RELAXED * UNIT * drones);
     let far = input.prices.len() as u64;
     let by_actions = 10 * (input.close + far.div_ceil(8)).div_ceil(drones);
     at_least_a_busy_time(share).max(by_actions)
@@ -227,6 +313,46 @@ mod tests {
         best
     }
 
+    /// The relaxed minimum with diagonals by trying every y for every X, each constraint
+    /// checked on its own, the fractional A and diagonal counts as exact fractions.
+    fn with_diagonals_by_trying_all(input: &WorkInput, drones: u64) -> Option<u64> {
+        let far = input.prices.len() as u64;
+        let mut best: Option<u64> = None;
+        for extra in 0..=far {
+            let low = input.close + extra;
+            let k = (0..input.components as usize)
+                .take_while(|&k| input.tree_weights.iter().take(k).sum::<u64>() <= extra)
+                .last()
+                .unwrap_or(0) as u64;
+            let min_ascends = input.components.saturating_sub(k + drones);
+            for revealed in 0..=far - extra {
+                // 56 · A: y / 8 Ascends up to 8 cells, then (y − 1) / 7.
+                let ascends56 = (if revealed <= 8 {
+                    7 * revealed
+                } else {
+                    8 * (revealed - 1)
+                })
+                .max(56 * min_ascends);
+                // 6 · diagonals, from 4 y ≤ 32 + 21 min(L, N − 1) + 7 L + 6 δ.
+                let diagonals6 =
+                    (4 * revealed).saturating_sub(32 + 21 * low.min(drones - 1) + 7 * low);
+                let left = (far - extra - revealed) as usize;
+                if ascends56 > 56 * (low + drones)
+                    || diagonals6 > 6 * low
+                    || revealed > ascend_budget(low, drones)
+                    || input.prices[..left].iter().any(Option::is_none)
+                {
+                    continue;
+                }
+                let high: u64 = input.prices[..left].iter().map(|p| p.unwrap()).sum();
+                let total =
+                    56 * 600 * low + 600 * ascends56 + 56 * 240 * diagonals6 / 6 + 56 * high;
+                best = Some(best.map_or(total, |b| b.min(total)));
+            }
+        }
+        best
+    }
+
     #[test]
     fn busy_times_are_sums_of_10_and_14() {
         let sums: Vec<u64> = (0..=50).map(at_least_a_busy_time).collect();
@@ -262,16 +388,56 @@ mod tests {
             "LLLLLLLLLLLLLLLL\nHLLLLLLHLLLLLLLH",
             "HHLLHHLLLL\nLLLLLLLLLL\nLHLLLLLHLL\nLLLLHLLLLL\nLLLLLLLLLH",
         ];
-        for text in maps {
-            let env = parse(text).unwrap();
-            let input = WorkInput::new(&env, (0, 0));
+        // And 40 random 7×7 maps with holes, Close with density 0 to 0.6 (a fixed LCG).
+        let mut state = 12345u64;
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 33) % 100
+        };
+        let random: Vec<String> = (0..40)
+            .map(|i| {
+                let density = i * 3 / 2;
+                (0..7)
+                    .map(|_| {
+                        (0..7)
+                            .map(|_| match next() {
+                                r if r < 8 => ' ',
+                                _ if next() < density => 'H',
+                                _ => 'L',
+                            })
+                            .collect::<String>()
+                    })
+                    .collect::<Vec<_>>()
+                    .join("\n")
+            })
+            .collect();
+        let mut checked = 0;
+        for text in maps
+            .iter()
+            .copied()
+            .chain(random.iter().map(String::as_str))
+        {
+            let Ok(env) = parse(text) else { continue };
+            if env.validate(env.footprint().default_start()).is_err() {
+                continue;
+            }
+            checked += 1;
+            let input = WorkInput::new(&env, env.footprint().default_start());
             for drones in 1..=5 {
                 assert_eq!(
                     least_busy_time(&input, drones),
                     least_busy_time_by_trying_all(&input, drones),
                     "{text:?} with {drones} drones"
                 );
+                assert_eq!(
+                    least_busy_time_with_diagonals(&input, drones),
+                    with_diagonals_by_trying_all(&input, drones),
+                    "{text:?} with {drones} drones, diagonals counted"
+                );
             }
         }
+        assert!(checked >= 30, "only {checked} maps checked");
     }
 }

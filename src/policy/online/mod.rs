@@ -24,9 +24,9 @@
 //!
 //! | drones | dropout 0 (seed 0) | dropout 0.0005 (seeds 0..8) |
 //! |---|---|---|
-//! | 1 | 11137, 1.92 | 11137, 1.92 (no failure can happen) |
-//! | 3 | 4082, 2.15 | 7234, 3.67 |
-//! | 8 | 1877, 2.34 | 2060, 2.54 |
+//! | 1 | 11137, 1.83 | 11137, 1.83 (no failure can happen) |
+//! | 3 | 4082, 2.05 | 7234, 3.50 |
+//! | 8 | 1877, 2.29 | 2060, 2.49 |
 //!
 //! Every run completes. The lower bound is weak on sparse maps (it counts a Far cell as an
 //! eighth of an action): with 3 drones the ratio is 3.04 on the 70 sparse maps (mean 3555)
