@@ -267,9 +267,9 @@ pub(super) fn work_bound(env: &Environment, start: Position, drones: u32) -> Tim
     at_least_a_busy_time(share).max(by_actions)
 }
 
-/// The least sum of action durations (10 or 14 steps each; Hover takes no busy time worth
-/// counting here) that is at least `steps`: a drone busy for at least `steps` is busy for
-/// one of these. Five 14s make seven 10s, so at most four 14s are needed.
+/// The least sum of action durations (10 or 14 steps each; Hovers are not counted as busy)
+/// that is at least `steps`: a drone busy for at least `steps` is busy for one of these.
+/// Five 14s make seven 10s, so at most four 14s are needed.
 fn at_least_a_busy_time(steps: u64) -> u64 {
     (0..=4u64)
         .map(|fourteens| {
