@@ -25,13 +25,13 @@
 //!
 //! | drones | dropout 0 (seed 0) | dropout 0.0005 (seeds 0..8) |
 //! |---|---|---|
-//! | 1 | 11096, 2.30 | 11096, 2.30 (no failure can happen) |
-//! | 3 | 4052, 2.54 | 7197, 4.33 |
-//! | 8 | 1854, 2.40 | 2037, 2.61 |
+//! | 1 | 11096, 1.82 | 11096, 1.82 (no failure can happen) |
+//! | 3 | 4052, 2.04 | 7197, 3.48 |
+//! | 8 | 1854, 2.26 | 2037, 2.45 |
 //!
-//! Every run completes. The lower bound is weak on sparse maps (it counts a Far cell as an
-//! eighth of an action): with 3 drones the ratio is 3.01 on the 70 sparse maps (mean 3512)
-//! and 1.43 on the 29 dense ones (mean 5356). On the sparse maps the drones spend about
+//! Every run completes. With 3 drones the ratio is 2.44 on the 37 scattered sparse maps
+//! (Bernoulli, about 20 % Close; mean 4339), 2.13 on the 33 clustered ones (mean 2585) and
+//! 1.42 on the 29 dense ones (mean 5356). On the sparse maps the drones spend about
 //! 57 % of their time at High (4.5 steps per cell revealed: ragged rows, travel) and the rest
 //! on Close tours (about 23 steps per Close cell, of which 10 cover it). Those tours are
 //! near what tours can do: a Close cell's own share of its tour (what the tour saves
