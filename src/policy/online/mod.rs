@@ -51,7 +51,7 @@ use super::{PersistentPolicy, Policy};
 use crate::planning::{GroundDistance, improve_open_tour, nearest_neighbour_tour, octile};
 use motion::Motion;
 use strategy::{DensityWindow, Mode, Strategy};
-use territory::{Row, balanced_cuts, lane_rows};
+use territory::{Row, territories};
 
 /// The tunable parameters of [`OnlinePolicy`] (`--param` names in brackets).
 #[derive(Clone, Copy, Debug)]
@@ -145,8 +145,7 @@ impl Plan {
             .first()
             .map(|(_, s)| s.position().ground)
             .unwrap_or_else(|| footprint.default_start());
-        let rows = lane_rows(footprint, start);
-        let ends = balanced_cuts(&rows, start, drones, params.cell_cost);
+        let (rows, ends) = territories(footprint, start, drones, params.cell_cost);
         let mut begin = 0;
         let agents = ends
             .iter()
@@ -412,19 +411,12 @@ fn high(ground: Position) -> DronePosition {
     }
 }
 
-/// A High position that sees every Unseen cell of `row`, nearest to `at`: the row's middle
-/// or the middle of a row beside it; a cell of its own when no middle is in bounds.
+/// A High position that sees every Unseen cell of `row` ([`Row::sight`]).
 fn high_goal(row: &Row, at: DronePosition, info: &EnvironmentInfo) -> Option<DronePosition> {
-    let unseen = |c: &&Position| info.get(**c) == Some(PatchInfo::Unseen);
-    let first = *row.cells.iter().find(unseen)?;
-    let footprint = info.footprint();
-    let (c, s) = (row.centre, row.along);
-    let sees = |p: Position, q: &Position| (p.0 - q.0).abs() <= 1 && (p.1 - q.1).abs() <= 1;
-    let sight = [c, (c.0 - s.0, c.1 - s.1), (c.0 + s.0, c.1 + s.1)]
-        .into_iter()
-        .filter(|&p| footprint.contains(p) && row.cells.iter().filter(unseen).all(|q| sees(p, q)))
-        .min_by_key(|&p| octile(at.ground, p));
-    Some(high(sight.unwrap_or(first)))
+    row.sight(info.footprint(), at.ground, |q| {
+        info.get(q) == Some(PatchInfo::Unseen)
+    })
+    .map(high)
 }
 
 /// The nearest cell of `row` not yet covered, to be visited at Low.

@@ -22,32 +22,119 @@ impl Row {
     pub fn anchor(&self) -> Position {
         self.centre
     }
+
+    /// A High position that sees every cell of the row for which `unseen` holds, nearest to
+    /// `at`: the row's middle or the middle of a row beside it; a cell of its own when no
+    /// middle is in bounds. `None` when the row has nothing left to see.
+    pub fn sight(
+        &self,
+        footprint: &Footprint,
+        at: Position,
+        unseen: impl Fn(Position) -> bool,
+    ) -> Option<Position> {
+        let first = *self.cells.iter().find(|&&c| unseen(c))?;
+        let (c, s) = (self.centre, self.along);
+        [c, (c.0 - s.0, c.1 - s.1), (c.0 + s.0, c.1 + s.1)]
+            .into_iter()
+            .filter(|&p| {
+                footprint.contains(p)
+                    && self
+                        .cells
+                        .iter()
+                        .filter(|&&q| unseen(q))
+                        .all(|&q| sees(p, q))
+            })
+            .min_by_key(|&p| octile(at, p))
+            .or(Some(first))
+    }
 }
 
-/// Every row of the footprint in walking order: lanes three cells wide, walked
-/// boustrophedon-wise (one way, then back) and chained across gaps by [`chain_segments`], so
-/// consecutive rows are mostly neighbours and a High drone walking them reveals three new
-/// cells per move. Lanes run North–South or East–West and start at one of three offsets,
-/// whichever walk from `start` is shortest (octile travel between consecutive rows: a
-/// ragged border makes short rows and gaps, which cost moves for few cells; penalising rows
-/// whose middle is out of bounds as well made the nominal maps slower).
-pub(super) fn lane_rows(footprint: &Footprint, start: Position) -> Vec<Row> {
-    let cost = |rows: &[Row]| -> u64 {
-        rows.windows(2)
-            .map(|w| octile(w[0].anchor(), w[1].anchor()))
-            .sum()
+/// Whether a drone High over `p` sees `q`.
+fn sees(p: Position, q: Position) -> bool {
+    (p.0 - q.0).abs() <= 1 && (p.1 - q.1).abs() <= 1
+}
+
+/// The steps one drone takes to see every row of `rows` from High, in order, starting at
+/// `start`: it flies to each row's [`Row::sight`] as the drones do (diagonal hops first),
+/// and a row already seen on the way costs nothing. This counts what a ragged border really
+/// costs: short rows, rows seen from a neighbour, the jumps between segments.
+fn high_walk_steps(footprint: &Footprint, rows: &[Row], start: Position) -> u64 {
+    let grid = footprint.grid();
+    let mut seen = vec![false; grid.len()];
+    let is_seen = |seen: &[bool], q: Position| grid.index(q).is_some_and(|i| seen[i]);
+    let look = |seen: &mut [bool], p: Position| {
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                if let Some(i) = grid.index((p.0 + dx, p.1 + dy)) {
+                    seen[i] = true;
+                }
+            }
+        }
     };
-    let mut best: Option<(u64, Vec<Row>)> = None;
+    let (mut at, mut steps) = (start, 0);
+    for row in rows {
+        let Some(goal) = row.sight(footprint, at, |q| !is_seen(&seen, q)) else {
+            continue;
+        };
+        steps += octile(at, goal);
+        while at != goal {
+            at = (
+                at.0 + (goal.0 - at.0).signum(),
+                at.1 + (goal.1 - at.1).signum(),
+            );
+            look(&mut seen, at);
+        }
+        look(&mut seen, at);
+    }
+    steps
+}
+
+/// Every row of the footprint in walking order, and where each of `drones` pieces of it ends
+/// ([`balanced_cuts`]): lanes three cells wide, walked boustrophedon-wise (one way, then
+/// back) and chained across gaps by [`chain_segments`], so consecutive rows are mostly
+/// neighbours and a High drone walking them reveals three new cells per move. Lanes run
+/// North–South or East–West and start at one of three offsets, whichever gives the soonest
+/// finish: the largest over the pieces of the travel from `start` to the piece and the
+/// steps of walking it at High ([`high_walk_steps`]). The travel matters with several
+/// drones: lanes running away from the start put every piece's end near it.
+pub(super) fn territories(
+    footprint: &Footprint,
+    start: Position,
+    drones: usize,
+    cell_cost: u64,
+) -> (Vec<Row>, Vec<usize>) {
+    let finish = |rows: &[Row], ends: &[usize]| -> u64 {
+        let mut begin = 0;
+        let mut latest = 0;
+        for &end in ends {
+            let piece = &rows[begin..end];
+            begin = end;
+            let (Some(first), Some(last)) = (piece.first(), piece.last()) else {
+                continue;
+            };
+            let span = if octile(start, last.anchor()) < octile(start, first.anchor()) {
+                let reversed: Vec<Row> = piece.iter().rev().cloned().collect();
+                high_walk_steps(footprint, &reversed, start)
+            } else {
+                high_walk_steps(footprint, piece, start)
+            };
+            latest = latest.max(span);
+        }
+        latest
+    };
+    let mut best: Option<(u64, Vec<Row>, Vec<usize>)> = None;
     for transposed in [false, true] {
         for phase in 0..3 {
             let rows = chain_segments(lanes(footprint, transposed, phase), start);
-            let c = cost(&rows);
-            if best.as_ref().is_none_or(|(b, _)| c < *b) {
-                best = Some((c, rows));
+            let ends = balanced_cuts(&rows, start, drones, cell_cost);
+            let c = finish(&rows, &ends);
+            if best.as_ref().is_none_or(|(b, _, _)| c < *b) {
+                best = Some((c, rows, ends));
             }
         }
     }
-    best.map(|(_, rows)| rows).unwrap_or_default()
+    best.map(|(_, rows, ends)| (rows, ends))
+        .unwrap_or_else(|| (Vec::new(), vec![0; drones]))
 }
 
 /// Reorders `rows` (in lane order) so a drone starting at `start` walks them with short
@@ -92,9 +179,48 @@ fn chain_segments(rows: Vec<Row>, start: Position) -> Vec<Row> {
             segment.reverse();
         }
         here = segment[segment.len() - 1].anchor();
-        ordered.extend(segment);
+        ordered.push(segment);
     }
-    ordered
+    improve_chain(&mut ordered, start);
+    ordered.into_iter().flatten().collect()
+}
+
+/// Shortens the jumps of a chain of segments walked from `start` by 2-opt: reversing a
+/// stretch of segments (each walked the other way) wherever that makes the two jumps at its
+/// ends shorter. The greedy chain leaves long jumps back across the map at its end; each
+/// segment can be walked from either end, which is what the reversal uses.
+fn improve_chain(chain: &mut [Vec<Row>], start: Position) {
+    let head = |s: &Vec<Row>| s[0].anchor();
+    let tail = |s: &Vec<Row>| s[s.len() - 1].anchor();
+    let n = chain.len();
+    // Each pass either shortens the chain or ends the search; the cap bounds the time on
+    // maps with very many segments.
+    for _ in 0..n {
+        let mut improved = false;
+        for i in 0..n {
+            let before = if i == 0 { start } else { tail(&chain[i - 1]) };
+            for j in i..n {
+                let old = octile(before, head(&chain[i]))
+                    + chain
+                        .get(j + 1)
+                        .map_or(0, |next| octile(tail(&chain[j]), head(next)));
+                let new = octile(before, tail(&chain[j]))
+                    + chain
+                        .get(j + 1)
+                        .map_or(0, |next| octile(head(&chain[i]), head(next)));
+                if new < old {
+                    chain[i..=j].reverse();
+                    for segment in &mut chain[i..=j] {
+                        segment.reverse();
+                    }
+                    improved = true;
+                }
+            }
+        }
+        if !improved {
+            break;
+        }
+    }
 }
 
 /// The rows of lanes along y (`transposed = false`: lanes are columns x..x+2) or along x,
@@ -139,12 +265,7 @@ fn lanes(footprint: &Footprint, transposed: bool, phase: i32) -> Vec<Row> {
 /// of "travel from `start` to the piece + its estimated work" is as small as a greedy cut can
 /// make it. Work is `cell_cost` steps per cell; travel is the octile distance in steps.
 /// Returns the end index (exclusive) of each piece; pieces may be empty.
-pub(super) fn balanced_cuts(
-    rows: &[Row],
-    start: Position,
-    drones: usize,
-    cell_cost: u64,
-) -> Vec<usize> {
+fn balanced_cuts(rows: &[Row], start: Position, drones: usize, cell_cost: u64) -> Vec<usize> {
     let cost = |r: &Row| cell_cost * r.cells.len() as u64;
     let travel = |r: &Row| octile(start, r.anchor());
     // Greedy: each piece takes rows while its span stays within `limit`.
@@ -202,7 +323,7 @@ mod tests {
             "lanes x = -2..0 and 1..3"
         );
         let tall = parse("LL\nLL\nLL\nLL\n").unwrap();
-        let best = lane_rows(tall.footprint(), (0, 0));
+        let (best, _) = territories(tall.footprint(), (0, 0), 1, 6);
         assert_eq!(best.len(), 4);
         assert!(best.iter().all(|r| r.cells.len() == 2));
     }
@@ -211,9 +332,8 @@ mod tests {
     fn pieces_cover_every_row_and_far_pieces_are_shorter() {
         // A 30 × 3 strip: one East–West lane of 30 rows of 3 cells.
         let env = parse(&format!("{0}\n{0}\n{0}\n", "L".repeat(30))).unwrap();
-        let rows = lane_rows(env.footprint(), (0, 0));
+        let (rows, ends) = territories(env.footprint(), (0, 0), 3, 6);
         assert_eq!(rows.len(), 30);
-        let ends = balanced_cuts(&rows, (0, 0), 3, 6);
         assert_eq!(ends.len(), 3);
         assert_eq!(ends[2], 30);
         let sizes = [ends[0], ends[1] - ends[0], ends[2] - ends[1]];
