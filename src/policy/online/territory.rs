@@ -182,7 +182,66 @@ fn chain_segments(rows: Vec<Row>, start: Position) -> Vec<Row> {
         ordered.push(segment);
     }
     improve_chain(&mut ordered, start);
+    fold_in_short_segments(&mut ordered, start);
     ordered.into_iter().flatten().collect()
+}
+
+/// Segments of at most this many rows are moved inside a longer one when the detour is
+/// cheaper than the jumps that reach them: a ragged border leaves one- and two-row nubs
+/// beside a lane, which the chain otherwise reaches with a jump there and back.
+const SHORT_SEGMENT: usize = 3;
+
+/// Moves each short segment of `chain` to where visiting it costs least: between any two
+/// consecutive rows of the walk (splitting a segment there), walked either way, when that
+/// beats where it is. The cost is the octile jumps between row anchors, the chain walked
+/// from `start`.
+fn fold_in_short_segments(chain: &mut Vec<Vec<Row>>, start: Position) {
+    let head = |s: &[Row]| s[0].anchor();
+    let tail = |s: &[Row]| s[s.len() - 1].anchor();
+    let mut k = 0;
+    while k < chain.len() {
+        if chain[k].len() > SHORT_SEGMENT {
+            k += 1;
+            continue;
+        }
+        let before = if k == 0 { start } else { tail(&chain[k - 1]) };
+        let after = chain.get(k + 1).map(|s| head(s));
+        let (h, t) = (head(&chain[k]), tail(&chain[k]));
+        let gain = octile(before, h) + after.map_or(0, |a| octile(t, a))
+            - after.map_or(0, |a| octile(before, a));
+        // The cheapest place elsewhere: (extra cost, segment, cut, reversed).
+        let mut best: Option<(u64, usize, usize, bool)> = None;
+        for (j, segment) in chain.iter().enumerate() {
+            if j == k {
+                continue;
+            }
+            for cut in 1..segment.len() {
+                let (a, b) = (segment[cut - 1].anchor(), segment[cut].anchor());
+                for reversed in [false, true] {
+                    let (first, last) = if reversed { (t, h) } else { (h, t) };
+                    let extra = octile(a, first) + octile(last, b) - octile(a, b);
+                    if best.is_none_or(|(e, ..)| extra < e) {
+                        best = Some((extra, j, cut, reversed));
+                    }
+                }
+            }
+        }
+        match best {
+            Some((extra, j, cut, reversed)) if extra < gain => {
+                let mut nub = chain.remove(k);
+                if reversed {
+                    nub.reverse();
+                }
+                let j = if j > k { j - 1 } else { j };
+                let rest = chain[j].split_off(cut);
+                chain.insert(j + 1, nub);
+                chain.insert(j + 2, rest);
+                // The segments from min(j, k) on have moved; look at them again.
+                k = k.min(j);
+            }
+            _ => k += 1,
+        }
+    }
 }
 
 /// Shortens the jumps of a chain of segments walked from `start` by 2-opt: reversing a
