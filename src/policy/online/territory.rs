@@ -198,6 +198,8 @@ const SHORT_SEGMENT: usize = 3;
 fn fold_in_short_segments(chain: &mut Vec<Vec<Row>>, start: Position) {
     let head = |s: &[Row]| s[0].anchor();
     let tail = |s: &[Row]| s[s.len() - 1].anchor();
+    // Signed: leaving a segment out can lengthen the chain (its ends need not lie on the way).
+    let d = |a: Position, b: Position| octile(a, b) as i64;
     let mut k = 0;
     while k < chain.len() {
         if chain[k].len() > SHORT_SEGMENT {
@@ -207,10 +209,10 @@ fn fold_in_short_segments(chain: &mut Vec<Vec<Row>>, start: Position) {
         let before = if k == 0 { start } else { tail(&chain[k - 1]) };
         let after = chain.get(k + 1).map(|s| head(s));
         let (h, t) = (head(&chain[k]), tail(&chain[k]));
-        let gain = octile(before, h) + after.map_or(0, |a| octile(t, a))
-            - after.map_or(0, |a| octile(before, a));
+        let gain =
+            d(before, h) + after.map_or(0, |a| d(t, a)) - after.map_or(0, |a| d(before, a));
         // The cheapest place elsewhere: (extra cost, segment, cut, reversed).
-        let mut best: Option<(u64, usize, usize, bool)> = None;
+        let mut best: Option<(i64, usize, usize, bool)> = None;
         for (j, segment) in chain.iter().enumerate() {
             if j == k {
                 continue;
@@ -219,7 +221,7 @@ fn fold_in_short_segments(chain: &mut Vec<Vec<Row>>, start: Position) {
                 let (a, b) = (segment[cut - 1].anchor(), segment[cut].anchor());
                 for reversed in [false, true] {
                     let (first, last) = if reversed { (t, h) } else { (h, t) };
-                    let extra = octile(a, first) + octile(last, b) - octile(a, b);
+                    let extra = d(a, first) + d(last, b) - d(a, b);
                     if best.is_none_or(|(e, ..)| extra < e) {
                         best = Some((extra, j, cut, reversed));
                     }
@@ -411,5 +413,31 @@ mod tests {
         // Then up the second lane, and the lone row last, from beside it.
         assert_eq!(centres[3], (4, 0));
         assert_eq!(centres[10], (1, 6));
+    }
+}
+#[cfg(test)]
+mod probe {
+    use super::*;
+    #[test]
+    #[ignore]
+    fn probe_nominal() {
+        let dir = "../shared/datasets/oprc_env/nominal";
+        let (mut rows_t, mut sim_t, mut cells_t) = (0u64, 0u64, 0u64);
+        for e in std::fs::read_dir(dir).unwrap() {
+            let p = e.unwrap().path();
+            let text = std::fs::read_to_string(&p).unwrap();
+            if p.ends_with("testMixed6.env") { continue; }
+            let close = text.matches('H').count();
+            let far = text.matches('L').count();
+            if close * 2 >= close + far { continue; }
+            let env = crate::formats::env_file::parse(&text).unwrap();
+            let fp = env.footprint();
+            let start = fp.default_start();
+            let (rows, _) = territories(fp, start, 1, 6);
+            rows_t += rows.len() as u64;
+            sim_t += high_walk_steps(fp, &rows, start);
+            cells_t += fp.len() as u64;
+        }
+        eprintln!("rows {rows_t} sim {sim_t} cells {cells_t}");
     }
 }
