@@ -105,22 +105,20 @@ pub(super) fn territories(
 ) -> (Vec<Row>, Vec<usize>) {
     let finish = |rows: &[Row], ends: &[usize]| -> u64 {
         let mut begin = 0;
-        let mut latest = 0;
-        for &end in ends {
-            let piece = &rows[begin..end];
-            begin = end;
-            let (Some(first), Some(last)) = (piece.first(), piece.last()) else {
-                continue;
-            };
-            let span = if octile(start, last.anchor()) < octile(start, first.anchor()) {
-                let reversed: Vec<Row> = piece.iter().rev().cloned().collect();
-                high_walk_steps(footprint, &reversed, start)
-            } else {
-                high_walk_steps(footprint, piece, start)
-            };
-            latest = latest.max(span);
-        }
-        latest
+        let pieces: Vec<Vec<&Row>> = ends
+            .iter()
+            .map(|&end| {
+                let mut piece: Vec<&Row> = rows[begin..end].iter().collect();
+                begin = end;
+                if let (Some(first), Some(last)) = (piece.first(), piece.last())
+                    && octile(start, last.anchor()) < octile(start, first.anchor())
+                {
+                    piece.reverse();
+                }
+                piece
+            })
+            .collect();
+        team_high_walk(footprint, &pieces, start)
     };
     let mut best: Option<(u64, Vec<Row>, Vec<usize>)> = None;
     for transposed in [false, true] {
@@ -135,6 +133,59 @@ pub(super) fn territories(
     }
     best.map(|(_, rows, ends)| (rows, ends))
         .unwrap_or_else(|| (Vec::new(), vec![0; drones]))
+}
+
+/// When the last of a team of drones, all starting High at `start`, has seen its piece:
+/// each walks its rows in order as [`high_walk_steps`] does, the drone whose clock is
+/// earliest moving first, and a row any drone has seen on the way costs nothing. Travel to
+/// a far piece over rows someone else walks later is thus counted as the waste it is.
+fn team_high_walk(footprint: &Footprint, pieces: &[Vec<&Row>], start: Position) -> u64 {
+    let grid = footprint.grid();
+    let mut seen = vec![false; grid.len()];
+    let unseen = |seen: &[bool], q: Position| !grid.index(q).is_some_and(|i| seen[i]);
+    // Per drone: where it is, its clock, its next row.
+    let mut drones: Vec<(Position, u64, usize)> = vec![(start, 0, 0); pieces.len()];
+    loop {
+        // The earliest drone with a row left to see, and where it goes for it.
+        let mut next: Option<(u64, usize, Position)> = None;
+        for (k, drone) in drones.iter_mut().enumerate() {
+            let (at, clock, row) = drone;
+            while let Some(r) = pieces[k].get(*row) {
+                match r.sight(footprint, *at, |q| unseen(&seen, q)) {
+                    Some(goal) => {
+                        if next.is_none_or(|(c, ..)| *clock < c) {
+                            next = Some((*clock, k, goal));
+                        }
+                        break;
+                    }
+                    None => *row += 1,
+                }
+            }
+        }
+        let Some((_, k, goal)) = next else {
+            break;
+        };
+        let (at, clock, row) = &mut drones[k];
+        if *at == goal {
+            // Arrived: its view covers the row.
+            *row += 1;
+        } else {
+            let hop = (
+                at.0 + (goal.0 - at.0).signum(),
+                at.1 + (goal.1 - at.1).signum(),
+            );
+            *clock += octile(*at, hop);
+            *at = hop;
+        }
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                if let Some(i) = grid.index((at.0 + dx, at.1 + dy)) {
+                    seen[i] = true;
+                }
+            }
+        }
+    }
+    drones.iter().map(|&(_, clock, _)| clock).max().unwrap_or(0)
 }
 
 /// Reorders `rows` (in lane order) so a drone starting at `start` walks them with short
@@ -433,9 +484,15 @@ mod probe {
             let env = crate::formats::env_file::parse(&text).unwrap();
             let fp = env.footprint();
             let start = fp.default_start();
-            let (rows, _) = territories(fp, start, 1, 6);
+            let (rows, ends) = territories(fp, start, 3, 6);
             rows_t += rows.len() as u64;
-            sim_t += high_walk_steps(fp, &rows, start);
+            let mut b = 0;
+            for &e in &ends {
+                if e > b {
+                    sim_t += octile(start, rows[b].anchor()).min(octile(start, rows[e - 1].anchor()));
+                }
+                b = e;
+            }
             cells_t += fp.len() as u64;
         }
         eprintln!("rows {rows_t} sim {sim_t} cells {cells_t}");
