@@ -54,49 +54,14 @@ fn sees(p: Position, q: Position) -> bool {
     (p.0 - q.0).abs() <= 1 && (p.1 - q.1).abs() <= 1
 }
 
-/// The steps one drone takes to see every row of `rows` from High, in order, starting at
-/// `start`: it flies to each row's [`Row::sight`] as the drones do (diagonal hops first),
-/// and a row already seen on the way costs nothing. This counts what a ragged border really
-/// costs: short rows, rows seen from a neighbour, the jumps between segments.
-fn high_walk_steps(footprint: &Footprint, rows: &[Row], start: Position) -> u64 {
-    let grid = footprint.grid();
-    let mut seen = vec![false; grid.len()];
-    let is_seen = |seen: &[bool], q: Position| grid.index(q).is_some_and(|i| seen[i]);
-    let look = |seen: &mut [bool], p: Position| {
-        for dx in -1..=1 {
-            for dy in -1..=1 {
-                if let Some(i) = grid.index((p.0 + dx, p.1 + dy)) {
-                    seen[i] = true;
-                }
-            }
-        }
-    };
-    let (mut at, mut steps) = (start, 0);
-    for row in rows {
-        let Some(goal) = row.sight(footprint, at, |q| !is_seen(&seen, q)) else {
-            continue;
-        };
-        steps += octile(at, goal);
-        while at != goal {
-            at = (
-                at.0 + (goal.0 - at.0).signum(),
-                at.1 + (goal.1 - at.1).signum(),
-            );
-            look(&mut seen, at);
-        }
-        look(&mut seen, at);
-    }
-    steps
-}
-
 /// Every row of the footprint in walking order, and where each of `drones` pieces of it ends
 /// ([`balanced_cuts`]): lanes three cells wide, walked boustrophedon-wise (one way, then
 /// back) and chained across gaps by [`chain_segments`], so consecutive rows are mostly
 /// neighbours and a High drone walking them reveals three new cells per move. Lanes run
-/// North–South or East–West and start at one of three offsets, whichever gives the soonest
-/// finish: the largest over the pieces of the travel from `start` to the piece and the
-/// steps of walking it at High ([`high_walk_steps`]). The travel matters with several
-/// drones: lanes running away from the start put every piece's end near it.
+/// North–South or East–West and start at one of three offsets, whichever lets the team see
+/// every row soonest by [`team_high_walk`]: that counts what a ragged border costs (short
+/// rows, rows seen from a neighbour, jumps between segments) and the travel from `start` to
+/// each piece, which lanes running away from the start shorten.
 pub(super) fn territories(
     footprint: &Footprint,
     start: Position,
@@ -135,10 +100,11 @@ pub(super) fn territories(
         .unwrap_or_else(|| (Vec::new(), vec![0; drones]))
 }
 
-/// When the last of a team of drones, all starting High at `start`, has seen its piece:
-/// each walks its rows in order as [`high_walk_steps`] does, the drone whose clock is
-/// earliest moving first, and a row any drone has seen on the way costs nothing. Travel to
-/// a far piece over rows someone else walks later is thus counted as the waste it is.
+/// When the last of a team of drones, all starting High at `start`, has seen its piece (in
+/// steps): each flies to the [`Row::sight`] of its next row as the drones do (diagonal hops
+/// first), the drone whose clock is earliest moving first, and a row anyone has seen on the
+/// way costs nothing. Travel to a far piece over rows another drone walks later is thus
+/// counted as the waste it is.
 fn team_high_walk(footprint: &Footprint, pieces: &[Vec<&Row>], start: Position) -> u64 {
     let grid = footprint.grid();
     let mut seen = vec![false; grid.len()];
@@ -165,11 +131,9 @@ fn team_high_walk(footprint: &Footprint, pieces: &[Vec<&Row>], start: Position) 
         let Some((_, k, goal)) = next else {
             break;
         };
-        let (at, clock, row) = &mut drones[k];
-        if *at == goal {
-            // Arrived: its view covers the row.
-            *row += 1;
-        } else {
+        let (at, clock, _) = &mut drones[k];
+        // At its goal (only where it starts) the drone just looks; the row is then seen.
+        if *at != goal {
             let hop = (
                 at.0 + (goal.0 - at.0).signum(),
                 at.1 + (goal.1 - at.1).signum(),
@@ -233,35 +197,27 @@ fn chain_segments(rows: Vec<Row>, start: Position) -> Vec<Row> {
         ordered.push(segment);
     }
     improve_chain(&mut ordered, start);
-    fold_in_short_segments(&mut ordered, start);
+    move_segments(&mut ordered, start);
     ordered.into_iter().flatten().collect()
 }
 
-/// Segments of at most this many rows are moved inside a longer one when the detour is
-/// cheaper than the jumps that reach them: a ragged border leaves one- and two-row nubs
-/// beside a lane, which the chain otherwise reaches with a jump there and back.
-const SHORT_SEGMENT: usize = 3;
-
-/// Moves each short segment of `chain` to where visiting it costs least: between any two
-/// consecutive rows of the walk (splitting a segment there), walked either way, when that
-/// beats where it is. The cost is the octile jumps between row anchors, the chain walked
-/// from `start`.
-fn fold_in_short_segments(chain: &mut Vec<Vec<Row>>, start: Position) {
+/// Moves each segment of `chain` to where visiting it costs least: between any two
+/// consecutive rows of another segment (splitting that one there), walked either way, when
+/// that beats where it is (Or-opt, <https://en.wikipedia.org/wiki/Or-opt>). A ragged border
+/// leaves one- and two-row nubs beside a lane, which the chain otherwise reaches with a jump
+/// there and back; a detour from the lane beside them is shorter. The cost is the octile
+/// jumps between row anchors, the chain walked from `start`.
+fn move_segments(chain: &mut Vec<Vec<Row>>, start: Position) {
     let head = |s: &[Row]| s[0].anchor();
     let tail = |s: &[Row]| s[s.len() - 1].anchor();
     // Signed: leaving a segment out can lengthen the chain (its ends need not lie on the way).
     let d = |a: Position, b: Position| octile(a, b) as i64;
     let mut k = 0;
     while k < chain.len() {
-        if chain[k].len() > SHORT_SEGMENT {
-            k += 1;
-            continue;
-        }
         let before = if k == 0 { start } else { tail(&chain[k - 1]) };
         let after = chain.get(k + 1).map(|s| head(s));
         let (h, t) = (head(&chain[k]), tail(&chain[k]));
-        let gain =
-            d(before, h) + after.map_or(0, |a| d(t, a)) - after.map_or(0, |a| d(before, a));
+        let gain = d(before, h) + after.map_or(0, |a| d(t, a)) - after.map_or(0, |a| d(before, a));
         // The cheapest place elsewhere: (extra cost, segment, cut, reversed).
         let mut best: Option<(i64, usize, usize, bool)> = None;
         for (j, segment) in chain.iter().enumerate() {
@@ -289,7 +245,8 @@ fn fold_in_short_segments(chain: &mut Vec<Vec<Row>>, start: Position) {
                 let rest = chain[j].split_off(cut);
                 chain.insert(j + 1, nub);
                 chain.insert(j + 2, rest);
-                // The segments from min(j, k) on have moved; look at them again.
+                // The segments from min(j, k) on have moved; look at them again. Each move
+                // shortens the chain, so this ends.
                 k = k.min(j);
             }
             _ => k += 1,
@@ -464,37 +421,5 @@ mod tests {
         // Then up the second lane, and the lone row last, from beside it.
         assert_eq!(centres[3], (4, 0));
         assert_eq!(centres[10], (1, 6));
-    }
-}
-#[cfg(test)]
-mod probe {
-    use super::*;
-    #[test]
-    #[ignore]
-    fn probe_nominal() {
-        let dir = "../shared/datasets/oprc_env/nominal";
-        let (mut rows_t, mut sim_t, mut cells_t) = (0u64, 0u64, 0u64);
-        for e in std::fs::read_dir(dir).unwrap() {
-            let p = e.unwrap().path();
-            let text = std::fs::read_to_string(&p).unwrap();
-            if p.ends_with("testMixed6.env") { continue; }
-            let close = text.matches('H').count();
-            let far = text.matches('L').count();
-            if close * 2 >= close + far { continue; }
-            let env = crate::formats::env_file::parse(&text).unwrap();
-            let fp = env.footprint();
-            let start = fp.default_start();
-            let (rows, ends) = territories(fp, start, 3, 6);
-            rows_t += rows.len() as u64;
-            let mut b = 0;
-            for &e in &ends {
-                if e > b {
-                    sim_t += octile(start, rows[b].anchor()).min(octile(start, rows[e - 1].anchor()));
-                }
-                b = e;
-            }
-            cells_t += fp.len() as u64;
-        }
-        eprintln!("rows {rows_t} sim {sim_t} cells {cells_t}");
     }
 }
