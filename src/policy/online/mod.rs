@@ -1,9 +1,9 @@
 //! The `online` policy: covers by territories and re-plans from what the drones learn.
 //!
 //! - The footprint is cut into 3-wide lanes walked boustrophedon-wise and chained across
-//!   gaps ([`territory`]); each drone gets a contiguous piece of that walk, balanced by
-//!   estimated work including the travel from the shared start, and walks it from whichever
-//!   end is nearer the start.
+//!   gaps, their layout chosen by simulating the team's High walk ([`territory`]); each drone
+//!   gets a contiguous piece of that walk, balanced by estimated work including the travel
+//!   from the shared start, and walks it from whichever end is nearer the start.
 //! - Row by row, a drone scans High or sweeps Low, from the Close density in its recent
 //!   window ([`strategy`]). Close cells it classifies from High join its own list. When it
 //!   turns to Low it first covers those within 3 cells (it would come back for them at the
@@ -24,14 +24,14 @@
 //!
 //! | drones | dropout 0 (seed 0) | dropout 0.0005 (seeds 0..8) |
 //! |---|---|---|
-//! | 1 | 11137, 2.31 | 11137, 2.31 (no failure can happen) |
-//! | 3 | 4082, 2.57 | 7234, 4.36 |
-//! | 8 | 1877, 2.44 | 2060, 2.65 |
+//! | 1 | 11056, 2.29 | 11056, 2.29 (no failure can happen) |
+//! | 3 | 4024, 2.53 | 7141, 4.30 |
+//! | 8 | 1856, 2.41 | 2035, 2.61 |
 //!
 //! Every run completes. The lower bound is weak on sparse maps (it counts a Far cell as an
-//! eighth of an action): with 3 drones the ratio is 3.04 on the 70 sparse maps (mean 3555)
-//! and 1.43 on the 29 dense ones (mean 5356). On the sparse maps the drones spend about 57 %
-//! of their time at High (4.7 steps per cell revealed: ragged rows, travel) and the rest on
+//! eighth of an action): with 3 drones the ratio is 2.99 on the 70 sparse maps (mean 3502)
+//! and 1.41 on the 29 dense ones (mean 5286). On the sparse maps the drones spend about 56 %
+//! of their time at High (4.6 steps per cell revealed: ragged rows, travel) and the rest on
 //! Close tours (about 23 steps per Close cell); covering a Close cell under the High path on
 //! the spot (Descend, Ascend) was tried and made them slower (3577 -> 3805).
 

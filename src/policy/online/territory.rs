@@ -1,6 +1,21 @@
 //! Territories: the footprint cut into 3-wide lanes walked boustrophedon-wise, and that walk
 //! cut into contiguous pieces of balanced estimated work, one per drone
 //! (<https://en.wikipedia.org/wiki/Boustrophedon_cell_decomposition>).
+//!
+//! The lanes' segments are chained greedily by nearest end, then shortened by 2-opt (a
+//! stretch walked backwards) and Or-opt (a segment moved inside another, where a ragged
+//! border's nubs cost a short detour instead of a jump). The lane orientation and offset are
+//! chosen by simulating the team's High walk ([`team_high_walk`]), which counts what the
+//! jumps between row anchors do not: short rows, rows already seen on the way, travel.
+//! Measured on the 99 valid nominal maps with 3 drones (mean coverage time): 4082 before,
+//! 4064 with 2-opt, 4051 choosing lanes by the soonest piece finish, 4046 with Or-opt of
+//! short segments, 4028 with the team walk, 4024 with Or-opt of every segment. Tried and
+//! left out: diagonal lanes (five new cells per 14-step move; sparse maps 3512 -> 3459 but
+//! dense ones 5344 -> 5759, since a Low sweep of a diagonal row needs a diagonal move per
+//! five cells), chains closed back to the start (4035), cut variants chosen by the team walk
+//! (4059), pieces walked from whichever end the team walk prefers (3 drones 4029, 8 drones
+//! 1856 -> 1843 at four times the planning time), and a motion that takes, among shortest
+//! hops, the one revealing most (neutral).
 
 use crate::world::{Footprint, Position};
 
@@ -421,5 +436,48 @@ mod tests {
         // Then up the second lane, and the lone row last, from beside it.
         assert_eq!(centres[3], (4, 0));
         assert_eq!(centres[10], (1, 6));
+    }
+
+    #[test]
+    fn the_team_walk_counts_travel_over_rows_another_drone_walks() {
+        // A 6 × 3 strip: one East–West lane of six rows of three cells, from its West end.
+        let env = parse("LLLLLL\nLLLLLL\nLLLLLL\n").unwrap();
+        let rows = lanes(env.footprint(), true, 0);
+        assert_eq!(rows.len(), 6);
+        let walk = |pieces: &[std::ops::Range<usize>]| {
+            let pieces: Vec<Vec<&Row>> = pieces
+                .iter()
+                .map(|p| rows[p.clone()].iter().collect())
+                .collect();
+            team_high_walk(env.footprint(), &pieces, (0, 1))
+        };
+        // Over (0, 1) it sees x = 0..1; four moves East see the rest.
+        assert_eq!(walk(&[0..6]), 40);
+        // A second drone for the East half flies over the West half first: no sooner.
+        assert_eq!(walk(&[0..3, 3..6]), 40);
+    }
+
+    #[test]
+    fn a_nub_beside_a_lane_is_visited_on_the_way_past_it() {
+        let row = |centre: Position| Row {
+            cells: vec![centre],
+            centre,
+            along: (0, 1),
+        };
+        let lane = |x: i32, ys: &[i32]| ys.iter().map(|&y| row((x, y))).collect::<Vec<_>>();
+        // Up x = 0, the one-row nub at (1, 2), then down x = 3: the nub costs a jump back.
+        let mut chain = vec![
+            lane(0, &[0, 1, 2, 3, 4]),
+            vec![row((1, 2))],
+            lane(3, &[4, 3, 2, 1, 0]),
+        ];
+        move_segments(&mut chain, (0, 0));
+        let centres: Vec<Position> = chain.iter().flatten().map(|r| r.centre).collect();
+        assert_eq!(
+            &centres[..6],
+            &[(0, 0), (0, 1), (1, 2), (0, 2), (0, 3), (0, 4)],
+            "the nub is a detour from x = 0"
+        );
+        assert_eq!(centres.len(), 11);
     }
 }
