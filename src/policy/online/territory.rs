@@ -444,17 +444,23 @@ mod tests {
         let env = parse("LLLLLL\nLLLLLL\nLLLLLL\n").unwrap();
         let rows = lanes(env.footprint(), true, 0);
         assert_eq!(rows.len(), 6);
-        let walk = |pieces: &[std::ops::Range<usize>]| {
-            let pieces: Vec<Vec<&Row>> = pieces
+        // Pieces given by where each ends.
+        let walk = |ends: &[usize]| {
+            let mut begin = 0;
+            let pieces: Vec<Vec<&Row>> = ends
                 .iter()
-                .map(|p| rows[p.clone()].iter().collect())
+                .map(|&end| {
+                    let piece = rows[begin..end].iter().collect();
+                    begin = end;
+                    piece
+                })
                 .collect();
             team_high_walk(env.footprint(), &pieces, (0, 1))
         };
         // Over (0, 1) it sees x = 0..1; four moves East see the rest.
-        assert_eq!(walk(&[0..6]), 40);
+        assert_eq!(walk(&[6]), 40);
         // A second drone for the East half flies over the West half first: no sooner.
-        assert_eq!(walk(&[0..3, 3..6]), 40);
+        assert_eq!(walk(&[3, 6]), 40);
     }
 
     #[test]
