@@ -49,9 +49,6 @@ impl Motion {
                 _ => None,
             };
         }
-        if at.altitude == Altitude::Low && goal.altitude == Altitude::High {
-            return Some(Action::MoveVertical(VerticalDir::Ascend));
-        }
         let (dx, dy) = (goal.ground.0 - at.ground.0, goal.ground.1 - at.ground.1);
         if self.goal != Some(goal.ground) || self.moves.is_empty() {
             self.goal = None;
