@@ -24,14 +24,14 @@
 //!
 //! | drones | dropout 0 (seed 0) | dropout 0.0005 (seeds 0..8) |
 //! |---|---|---|
-//! | 1 | 11056, 2.29 | 11056, 2.29 (no failure can happen) |
-//! | 3 | 4024, 2.53 | 7141, 4.30 |
-//! | 8 | 1856, 2.41 | 2035, 2.61 |
+//! | 1 | 11045, 2.29 | 11045, 2.29 (no failure can happen) |
+//! | 3 | 4007, 2.53 | 7093, 4.28 |
+//! | 8 | 1817, 2.37 | 2000, 2.58 |
 //!
 //! Every run completes. The lower bound is weak on sparse maps (it counts a Far cell as an
-//! eighth of an action): with 3 drones the ratio is 2.99 on the 70 sparse maps (mean 3502)
-//! and 1.41 on the 29 dense ones (mean 5286). On the sparse maps the drones spend about 56 %
-//! of their time at High (4.6 steps per cell revealed: ragged rows, travel) and the rest on
+//! eighth of an action): with 3 drones the ratio is 2.99 on the 70 sparse maps (mean 3498)
+//! and 1.40 on the 29 dense ones (mean 5235). On the sparse maps the drones spend about 50 %
+//! of their time at High (4.1 steps per cell of the map: ragged rows, travel) and the rest on
 //! Close tours (about 23 steps per Close cell); covering a Close cell under the High path on
 //! the spot (Descend, Ascend) was tried and made them slower (3577 -> 3805).
 

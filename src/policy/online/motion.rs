@@ -33,9 +33,11 @@ fn hop_action(dx: i32, dy: i32) -> Option<Action> {
 impl Motion {
     /// The action that brings a drone at `at` closer to `goal`; `None` when it is there.
     ///
-    /// A drone that must end High ascends first (it sees more on the way); one that must end
-    /// Low travels at its current altitude and descends on arrival, so a High drone keeps
-    /// revealing cells while it travels.
+    /// A drone travels at its current altitude and changes altitude on arrival: a High drone
+    /// keeps revealing cells while it travels; a Low one bound for High (from the start, or
+    /// after a Low row or tour) covers the cells beneath it on the way, where at High it would
+    /// reveal a band across rows that other drones walk anyway (3 drones on the nominal maps:
+    /// 4024 ascending first against 4007; 8 drones: 1856 against 1817).
     pub fn step(
         &mut self,
         footprint: &Footprint,

@@ -9,7 +9,8 @@
 //! jumps between row anchors do not: short rows, rows already seen on the way, travel.
 //! Measured on the 99 valid nominal maps with 3 drones (mean coverage time): 4082 before,
 //! 4064 with 2-opt, 4051 choosing lanes by the soonest piece finish, 4046 with Or-opt of
-//! short segments, 4028 with the team walk, 4024 with Or-opt of every segment. Tried and
+//! short segments, 4028 with the team walk, 4024 with Or-opt of every segment (then 4007
+//! with drones travelling Low to their first High row, in `motion`). Tried and
 //! left out: diagonal lanes (five new cells per 14-step move; sparse maps 3512 -> 3459 but
 //! dense ones 5344 -> 5759, since a Low sweep of a diagonal row needs a diagonal move per
 //! five cells), chains closed back to the start (4035), cut variants chosen by the team walk
@@ -119,7 +120,8 @@ pub(super) fn territories(
 /// steps): each flies to the [`Row::sight`] of its next row as the drones do (diagonal hops
 /// first), the drone whose clock is earliest moving first, and a row anyone has seen on the
 /// way costs nothing. Travel to a far piece over rows another drone walks later is thus
-/// counted as the waste it is.
+/// counted as the waste it is. (The drones really leave the start at Low and ascend at
+/// their first row; simulating that chose worse lanes: 3 drones 4007 -> 4021.)
 fn team_high_walk(footprint: &Footprint, pieces: &[Vec<&Row>], start: Position) -> u64 {
     let grid = footprint.grid();
     let mut seen = vec![false; grid.len()];
