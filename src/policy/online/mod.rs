@@ -1,9 +1,9 @@
 //! The `online` policy: covers by territories and re-plans from what the drones learn.
 //!
 //! - The footprint is cut into 3-wide lanes walked boustrophedon-wise and chained across
-//!   gaps ([`territory`]); each drone gets a contiguous piece of that walk, balanced by
-//!   estimated work including the travel from the shared start, and walks it from whichever
-//!   end is nearer the start.
+//!   gaps, their layout chosen by simulating the team's High walk ([`territory`]); each drone
+//!   gets a contiguous piece of that walk, balanced by estimated work including the travel
+//!   from the shared start, and walks it from whichever end is nearer the start.
 //! - Row by row, a drone scans High or sweeps Low, from the Close density in its recent
 //!   window ([`strategy`]). Close cells it classifies from High join its own list. When it
 //!   turns to Low it first covers those within 3 cells (it would come back for them at the
@@ -25,21 +25,21 @@
 //!
 //! | drones | dropout 0 (seed 0) | dropout 0.0005 (seeds 0..8) |
 //! |---|---|---|
-//! | 1 | 11096, 1.82 | 11096, 1.82 (no failure can happen) |
-//! | 3 | 4052, 2.04 | 7197, 3.48 |
-//! | 8 | 1854, 2.26 | 2037, 2.45 |
+//! | 1 | 11003, 1.81 | 11003, 1.81 (no failure can happen) |
+//! | 3 | 3976, 2.00 | 7053, 3.42 |
+//! | 8 | 1806, 2.21 | 1981, 2.39 |
 //!
-//! Every run completes. With 3 drones the ratio is 2.44 on the 37 scattered sparse maps
-//! (Bernoulli, about 20 % Close; mean 4339), 2.13 on the 33 clustered ones (mean 2585) and
-//! 1.42 on the 29 dense ones (mean 5356). On the sparse maps the drones spend about
-//! 57 % of their time at High (4.5 steps per cell revealed: ragged rows, travel) and the rest
-//! on Close tours (about 23 steps per Close cell, of which 10 cover it). Those tours are
-//! near what tours can do: a Close cell's own share of its tour (what the tour saves
-//! without it) is 7 steps on average, 31 only for a cell with no other Close cell within 2;
-//! so covering cells on the way costs more than it saves: on the spot under the High path
-//! (Descend, Ascend) made the sparse maps slower (3577 -> 3805), and a Low pass back along
-//! each 3-wide lane costs 27.6 steps per Close cell against 20.3 for one tour through them
-//! all (an offline model of the sparse maps, octile distances).
+//! Every run completes. With 3 drones the ratio is 2.39 on the 37 scattered sparse maps
+//! (Bernoulli, about 20 % Close; mean 4262), 2.10 on the 33 clustered ones (mean 2548) and 1.39
+//! on the 29 dense ones (mean 5235). On the 70 sparse maps the drones spend about 51 % of their
+//! time at High (4.5 steps per cell revealed; 6 % of all time in High moves that reveal
+//! nothing) and the rest on Close tours (about 23 steps per Close cell, of which 11 cover it).
+//! Those tours are near what tours can do: a Close cell's own share of its tour (what the tour
+//! saves without it) is 7 steps on average, 31 only for a cell with no other Close cell within
+//! 2; so covering cells on the way costs more than it saves: on the spot under the High path
+//! (Descend, Ascend) made the sparse maps slower (3577 -> 3805), and a Low pass back along each
+//! 3-wide lane costs 27.6 steps per Close cell against 20.3 for one tour through them all (an
+//! offline model of the sparse maps, octile distances).
 
 mod close_tour;
 mod motion;
@@ -59,7 +59,7 @@ use crate::planning::{GroundDistance, octile};
 use close_tour::short_tour;
 use motion::Motion;
 use strategy::{DensityWindow, Mode, Strategy};
-use territory::{Row, balanced_cuts, lane_rows};
+use territory::{Row, territories};
 
 /// The tunable parameters of [`OnlinePolicy`] (`--param` names in brackets).
 #[derive(Clone, Copy, Debug)]
@@ -153,8 +153,7 @@ impl Plan {
             .first()
             .map(|(_, s)| s.position().ground)
             .unwrap_or_else(|| footprint.default_start());
-        let rows = lane_rows(footprint, start);
-        let ends = balanced_cuts(&rows, start, drones, params.cell_cost);
+        let (rows, ends) = territories(footprint, start, drones, params.cell_cost);
         let mut begin = 0;
         let agents = ends
             .iter()
@@ -400,19 +399,12 @@ fn high(ground: Position) -> DronePosition {
     }
 }
 
-/// A High position that sees every Unseen cell of `row`, nearest to `at`: the row's middle
-/// or the middle of a row beside it; a cell of its own when no middle is in bounds.
+/// A High position that sees every Unseen cell of `row` ([`Row::sight`]).
 fn high_goal(row: &Row, at: DronePosition, info: &EnvironmentInfo) -> Option<DronePosition> {
-    let unseen = |c: &&Position| info.get(**c) == Some(PatchInfo::Unseen);
-    let first = *row.cells.iter().find(unseen)?;
-    let footprint = info.footprint();
-    let (c, s) = (row.centre, row.along);
-    let sees = |p: Position, q: &Position| (p.0 - q.0).abs() <= 1 && (p.1 - q.1).abs() <= 1;
-    let sight = [c, (c.0 - s.0, c.1 - s.1), (c.0 + s.0, c.1 + s.1)]
-        .into_iter()
-        .filter(|&p| footprint.contains(p) && row.cells.iter().filter(unseen).all(|q| sees(p, q)))
-        .min_by_key(|&p| octile(at.ground, p));
-    Some(high(sight.unwrap_or(first)))
+    row.sight(info.footprint(), at.ground, |q| {
+        info.get(q) == Some(PatchInfo::Unseen)
+    })
+    .map(high)
 }
 
 /// The nearest cell of `row` not yet covered, to be visited at Low.

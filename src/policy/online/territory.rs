@@ -1,6 +1,22 @@
 //! Territories: the footprint cut into 3-wide lanes walked boustrophedon-wise, and that walk
 //! cut into contiguous pieces of balanced estimated work, one per drone
 //! (<https://en.wikipedia.org/wiki/Boustrophedon_cell_decomposition>).
+//!
+//! The lanes' segments are chained greedily by nearest end, then shortened by 2-opt (a
+//! stretch walked backwards) and Or-opt (a segment moved inside another, where a ragged
+//! border's nubs cost a short detour instead of a jump). The lane orientation and offset are
+//! chosen by simulating the team's High walk ([`team_high_walk`]), which counts what the
+//! jumps between row anchors do not: short rows, rows already seen on the way, travel.
+//! Measured on the 99 valid nominal maps with 3 drones (mean coverage time): 4082 before,
+//! 4064 with 2-opt, 4051 choosing lanes by the soonest piece finish, 4046 with Or-opt of
+//! short segments, 4028 with the team walk, 4024 with Or-opt of every segment (then 4007
+//! with drones travelling Low to their first High row, in `motion`). Tried and
+//! left out: diagonal lanes (five new cells per 14-step move; sparse maps 3512 -> 3459 but
+//! dense ones 5344 -> 5759, since a Low sweep of a diagonal row needs a diagonal move per
+//! five cells), chains closed back to the start (4035), cut variants chosen by the team walk
+//! (4059), pieces walked from whichever end the team walk prefers (3 drones 4029, 8 drones
+//! 1856 -> 1843 at four times the planning time), and a motion that takes, among shortest
+//! hops, the one revealing most (neutral).
 
 use crate::world::{Footprint, Position};
 
@@ -22,32 +38,135 @@ impl Row {
     pub fn anchor(&self) -> Position {
         self.centre
     }
+
+    /// A High position that sees every cell of the row for which `unseen` holds, nearest to
+    /// `at`: the row's middle or the middle of a row beside it; a cell of its own when no
+    /// middle is in bounds. `None` when the row has nothing left to see.
+    pub fn sight(
+        &self,
+        footprint: &Footprint,
+        at: Position,
+        unseen: impl Fn(Position) -> bool,
+    ) -> Option<Position> {
+        let first = *self.cells.iter().find(|&&c| unseen(c))?;
+        let (c, s) = (self.centre, self.along);
+        [c, (c.0 - s.0, c.1 - s.1), (c.0 + s.0, c.1 + s.1)]
+            .into_iter()
+            .filter(|&p| {
+                footprint.contains(p)
+                    && self
+                        .cells
+                        .iter()
+                        .filter(|&&q| unseen(q))
+                        .all(|&q| sees(p, q))
+            })
+            .min_by_key(|&p| octile(at, p))
+            .or(Some(first))
+    }
 }
 
-/// Every row of the footprint in walking order: lanes three cells wide, walked
-/// boustrophedon-wise (one way, then back) and chained across gaps by [`chain_segments`], so
-/// consecutive rows are mostly neighbours and a High drone walking them reveals three new
-/// cells per move. Lanes run North–South or East–West and start at one of three offsets,
-/// whichever walk from `start` is shortest (octile travel between consecutive rows: a
-/// ragged border makes short rows and gaps, which cost moves for few cells; penalising rows
-/// whose middle is out of bounds as well made the nominal maps slower).
-pub(super) fn lane_rows(footprint: &Footprint, start: Position) -> Vec<Row> {
-    let cost = |rows: &[Row]| -> u64 {
-        rows.windows(2)
-            .map(|w| octile(w[0].anchor(), w[1].anchor()))
-            .sum()
+/// Whether a drone High over `p` sees `q`.
+fn sees(p: Position, q: Position) -> bool {
+    (p.0 - q.0).abs() <= 1 && (p.1 - q.1).abs() <= 1
+}
+
+/// Every row of the footprint in walking order, and where each of `drones` pieces of it ends
+/// ([`balanced_cuts`]): lanes three cells wide, walked boustrophedon-wise (one way, then
+/// back) and chained across gaps by [`chain_segments`], so consecutive rows are mostly
+/// neighbours and a High drone walking them reveals three new cells per move. Lanes run
+/// North–South or East–West and start at one of three offsets, whichever lets the team see
+/// every row soonest by [`team_high_walk`]: that counts what a ragged border costs (short
+/// rows, rows seen from a neighbour, jumps between segments) and the travel from `start` to
+/// each piece, which lanes running away from the start shorten.
+pub(super) fn territories(
+    footprint: &Footprint,
+    start: Position,
+    drones: usize,
+    cell_cost: u64,
+) -> (Vec<Row>, Vec<usize>) {
+    let finish = |rows: &[Row], ends: &[usize]| -> u64 {
+        let mut begin = 0;
+        let pieces: Vec<Vec<&Row>> = ends
+            .iter()
+            .map(|&end| {
+                let mut piece: Vec<&Row> = rows[begin..end].iter().collect();
+                begin = end;
+                if let (Some(first), Some(last)) = (piece.first(), piece.last())
+                    && octile(start, last.anchor()) < octile(start, first.anchor())
+                {
+                    piece.reverse();
+                }
+                piece
+            })
+            .collect();
+        team_high_walk(footprint, &pieces, start)
     };
-    let mut best: Option<(u64, Vec<Row>)> = None;
+    let mut best: Option<(u64, Vec<Row>, Vec<usize>)> = None;
     for transposed in [false, true] {
         for phase in 0..3 {
             let rows = chain_segments(lanes(footprint, transposed, phase), start);
-            let c = cost(&rows);
-            if best.as_ref().is_none_or(|(b, _)| c < *b) {
-                best = Some((c, rows));
+            let ends = balanced_cuts(&rows, start, drones, cell_cost);
+            let c = finish(&rows, &ends);
+            if best.as_ref().is_none_or(|(b, _, _)| c < *b) {
+                best = Some((c, rows, ends));
             }
         }
     }
-    best.map(|(_, rows)| rows).unwrap_or_default()
+    best.map(|(_, rows, ends)| (rows, ends))
+        .unwrap_or_else(|| (Vec::new(), vec![0; drones]))
+}
+
+/// When the last of a team of drones, all starting High at `start`, has seen its piece (in
+/// steps): each flies to the [`Row::sight`] of its next row as the drones do (diagonal hops
+/// first), the drone whose clock is earliest moving first, and a row anyone has seen on the
+/// way costs nothing. Travel to a far piece over rows another drone walks later is thus
+/// counted as the waste it is. (The drones really leave the start at Low and ascend at
+/// their first row; simulating that chose worse lanes: 3 drones 4007 -> 4021.)
+fn team_high_walk(footprint: &Footprint, pieces: &[Vec<&Row>], start: Position) -> u64 {
+    let grid = footprint.grid();
+    let mut seen = vec![false; grid.len()];
+    let unseen = |seen: &[bool], q: Position| !grid.index(q).is_some_and(|i| seen[i]);
+    // Per drone: where it is, its clock, its next row.
+    let mut drones: Vec<(Position, u64, usize)> = vec![(start, 0, 0); pieces.len()];
+    loop {
+        // The earliest drone with a row left to see, and where it goes for it.
+        let mut next: Option<(u64, usize, Position)> = None;
+        for (k, drone) in drones.iter_mut().enumerate() {
+            let (at, clock, row) = drone;
+            while let Some(r) = pieces[k].get(*row) {
+                match r.sight(footprint, *at, |q| unseen(&seen, q)) {
+                    Some(goal) => {
+                        if next.is_none_or(|(c, ..)| *clock < c) {
+                            next = Some((*clock, k, goal));
+                        }
+                        break;
+                    }
+                    None => *row += 1,
+                }
+            }
+        }
+        let Some((_, k, goal)) = next else {
+            break;
+        };
+        let (at, clock, _) = &mut drones[k];
+        // At its goal (only where it starts) the drone just looks; the row is then seen.
+        if *at != goal {
+            let hop = (
+                at.0 + (goal.0 - at.0).signum(),
+                at.1 + (goal.1 - at.1).signum(),
+            );
+            *clock += octile(*at, hop);
+            *at = hop;
+        }
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                if let Some(i) = grid.index((at.0 + dx, at.1 + dy)) {
+                    seen[i] = true;
+                }
+            }
+        }
+    }
+    drones.iter().map(|&(_, clock, _)| clock).max().unwrap_or(0)
 }
 
 /// Reorders `rows` (in lane order) so a drone starting at `start` walks them with short
@@ -92,9 +211,102 @@ fn chain_segments(rows: Vec<Row>, start: Position) -> Vec<Row> {
             segment.reverse();
         }
         here = segment[segment.len() - 1].anchor();
-        ordered.extend(segment);
+        ordered.push(segment);
     }
-    ordered
+    improve_chain(&mut ordered, start);
+    move_segments(&mut ordered, start);
+    ordered.into_iter().flatten().collect()
+}
+
+/// Moves each segment of `chain` to where visiting it costs least: between any two
+/// consecutive rows of another segment (splitting that one there), walked either way, when
+/// that beats where it is (Or-opt, <https://en.wikipedia.org/wiki/Or-opt>). A ragged border
+/// leaves one- and two-row nubs beside a lane, which the chain otherwise reaches with a jump
+/// there and back; a detour from the lane beside them is shorter. The cost is the octile
+/// jumps between row anchors, the chain walked from `start`.
+fn move_segments(chain: &mut Vec<Vec<Row>>, start: Position) {
+    let head = |s: &[Row]| s[0].anchor();
+    let tail = |s: &[Row]| s[s.len() - 1].anchor();
+    // Signed: leaving a segment out can lengthen the chain (its ends need not lie on the way).
+    let d = |a: Position, b: Position| octile(a, b) as i64;
+    let mut k = 0;
+    while k < chain.len() {
+        let before = if k == 0 { start } else { tail(&chain[k - 1]) };
+        let after = chain.get(k + 1).map(|s| head(s));
+        let (h, t) = (head(&chain[k]), tail(&chain[k]));
+        let gain = d(before, h) + after.map_or(0, |a| d(t, a)) - after.map_or(0, |a| d(before, a));
+        // The cheapest place elsewhere: (extra cost, segment, cut, reversed).
+        let mut best: Option<(i64, usize, usize, bool)> = None;
+        for (j, segment) in chain.iter().enumerate() {
+            if j == k {
+                continue;
+            }
+            for cut in 1..segment.len() {
+                let (a, b) = (segment[cut - 1].anchor(), segment[cut].anchor());
+                for reversed in [false, true] {
+                    let (first, last) = if reversed { (t, h) } else { (h, t) };
+                    let extra = d(a, first) + d(last, b) - d(a, b);
+                    if best.is_none_or(|(e, ..)| extra < e) {
+                        best = Some((extra, j, cut, reversed));
+                    }
+                }
+            }
+        }
+        match best {
+            Some((extra, j, cut, reversed)) if extra < gain => {
+                let mut nub = chain.remove(k);
+                if reversed {
+                    nub.reverse();
+                }
+                let j = if j > k { j - 1 } else { j };
+                let rest = chain[j].split_off(cut);
+                chain.insert(j + 1, nub);
+                chain.insert(j + 2, rest);
+                // The segments from min(j, k) on have moved; look at them again. Each move
+                // shortens the chain, so this ends.
+                k = k.min(j);
+            }
+            _ => k += 1,
+        }
+    }
+}
+
+/// Shortens the jumps of a chain of segments walked from `start` by 2-opt: reversing a
+/// stretch of segments (each walked the other way) wherever that makes the two jumps at its
+/// ends shorter. The greedy chain leaves long jumps back across the map at its end; each
+/// segment can be walked from either end, which is what the reversal uses.
+fn improve_chain(chain: &mut [Vec<Row>], start: Position) {
+    let head = |s: &Vec<Row>| s[0].anchor();
+    let tail = |s: &Vec<Row>| s[s.len() - 1].anchor();
+    let n = chain.len();
+    // Each pass either shortens the chain or ends the search; the cap bounds the time on
+    // maps with very many segments.
+    for _ in 0..n {
+        let mut improved = false;
+        for i in 0..n {
+            let before = if i == 0 { start } else { tail(&chain[i - 1]) };
+            for j in i..n {
+                let old = octile(before, head(&chain[i]))
+                    + chain
+                        .get(j + 1)
+                        .map_or(0, |next| octile(tail(&chain[j]), head(next)));
+                let new = octile(before, tail(&chain[j]))
+                    + chain
+                        .get(j + 1)
+                        .map_or(0, |next| octile(head(&chain[i]), head(next)));
+                if new < old {
+                    chain[i..=j].reverse();
+                    for segment in &mut chain[i..=j] {
+                        segment.reverse();
+                    }
+                    improved = true;
+                }
+            }
+        }
+        if !improved {
+            break;
+        }
+    }
 }
 
 /// The rows of lanes along y (`transposed = false`: lanes are columns x..x+2) or along x,
@@ -139,12 +351,7 @@ fn lanes(footprint: &Footprint, transposed: bool, phase: i32) -> Vec<Row> {
 /// of "travel from `start` to the piece + its estimated work" is as small as a greedy cut can
 /// make it. Work is `cell_cost` steps per cell; travel is the octile distance in steps.
 /// Returns the end index (exclusive) of each piece; pieces may be empty.
-pub(super) fn balanced_cuts(
-    rows: &[Row],
-    start: Position,
-    drones: usize,
-    cell_cost: u64,
-) -> Vec<usize> {
+fn balanced_cuts(rows: &[Row], start: Position, drones: usize, cell_cost: u64) -> Vec<usize> {
     let cost = |r: &Row| cell_cost * r.cells.len() as u64;
     let travel = |r: &Row| octile(start, r.anchor());
     // Greedy: each piece takes rows while its span stays within `limit`.
@@ -202,7 +409,7 @@ mod tests {
             "lanes x = -2..0 and 1..3"
         );
         let tall = parse("LL\nLL\nLL\nLL\n").unwrap();
-        let best = lane_rows(tall.footprint(), (0, 0));
+        let (best, _) = territories(tall.footprint(), (0, 0), 1, 6);
         assert_eq!(best.len(), 4);
         assert!(best.iter().all(|r| r.cells.len() == 2));
     }
@@ -211,9 +418,8 @@ mod tests {
     fn pieces_cover_every_row_and_far_pieces_are_shorter() {
         // A 30 × 3 strip: one East–West lane of 30 rows of 3 cells.
         let env = parse(&format!("{0}\n{0}\n{0}\n", "L".repeat(30))).unwrap();
-        let rows = lane_rows(env.footprint(), (0, 0));
+        let (rows, ends) = territories(env.footprint(), (0, 0), 3, 6);
         assert_eq!(rows.len(), 30);
-        let ends = balanced_cuts(&rows, (0, 0), 3, 6);
         assert_eq!(ends.len(), 3);
         assert_eq!(ends[2], 30);
         let sizes = [ends[0], ends[1] - ends[0], ends[2] - ends[1]];
@@ -232,5 +438,54 @@ mod tests {
         // Then up the second lane, and the lone row last, from beside it.
         assert_eq!(centres[3], (4, 0));
         assert_eq!(centres[10], (1, 6));
+    }
+
+    #[test]
+    fn the_team_walk_counts_travel_over_rows_another_drone_walks() {
+        // A 6 × 3 strip: one East–West lane of six rows of three cells, from its West end.
+        let env = parse("LLLLLL\nLLLLLL\nLLLLLL\n").unwrap();
+        let rows = lanes(env.footprint(), true, 0);
+        assert_eq!(rows.len(), 6);
+        // Pieces given by where each ends.
+        let walk = |ends: &[usize]| {
+            let mut begin = 0;
+            let pieces: Vec<Vec<&Row>> = ends
+                .iter()
+                .map(|&end| {
+                    let piece = rows[begin..end].iter().collect();
+                    begin = end;
+                    piece
+                })
+                .collect();
+            team_high_walk(env.footprint(), &pieces, (0, 1))
+        };
+        // Over (0, 1) it sees x = 0..1; four moves East see the rest.
+        assert_eq!(walk(&[6]), 40);
+        // A second drone for the East half flies over the West half first: no sooner.
+        assert_eq!(walk(&[3, 6]), 40);
+    }
+
+    #[test]
+    fn a_nub_beside_a_lane_is_visited_on_the_way_past_it() {
+        let row = |centre: Position| Row {
+            cells: vec![centre],
+            centre,
+            along: (0, 1),
+        };
+        let lane = |x: i32, ys: &[i32]| ys.iter().map(|&y| row((x, y))).collect::<Vec<_>>();
+        // Up x = 0, the one-row nub at (1, 2), then down x = 3: the nub costs a jump back.
+        let mut chain = vec![
+            lane(0, &[0, 1, 2, 3, 4]),
+            vec![row((1, 2))],
+            lane(3, &[4, 3, 2, 1, 0]),
+        ];
+        move_segments(&mut chain, (0, 0));
+        let centres: Vec<Position> = chain.iter().flatten().map(|r| r.centre).collect();
+        assert_eq!(
+            &centres[..6],
+            &[(0, 0), (0, 1), (1, 2), (0, 2), (0, 3), (0, 4)],
+            "the nub is a detour from x = 0"
+        );
+        assert_eq!(centres.len(), 11);
     }
 }
