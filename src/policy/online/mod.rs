@@ -5,11 +5,13 @@
 //!   estimated work including the travel from the shared start, and walks it from whichever
 //!   end is nearer the start.
 //! - Row by row, a drone scans High or sweeps Low, from the Close density in its recent
-//!   window ([`strategy`]). Close cells it classifies from High join its own list. When it
-//!   turns to Low it first covers those within 3 cells (it would come back for them at the
-//!   end: on the dense maps those trips were most of the moves that covered nothing); it
-//!   covers the rest at the end with a short tour ([`close_tour`]: nearest neighbour, 2-opt
-//!   and Or-opt over exact ground distances, then a few double-bridge kicks).
+//!   window ([`strategy`]); before anything is known, from whether its start cell is Close.
+//!   A Low drone covers a row's cells in the shortest order, ending beside the next row.
+//!   Close cells it classifies from High join its own list. When it turns to Low it first
+//!   covers those within 3 cells (it would come back for them at the end: on the dense maps
+//!   those trips were most of the moves that covered nothing); it covers the rest at the end
+//!   with a short tour ([`close_tour`]: nearest neighbour, 2-opt and Or-opt over exact
+//!   ground distances, then a few double-bridge kicks).
 //! - A drone that fails leaves its unfinished rows and Close cells to the live drone whose
 //!   work ends nearest. A drone that runs out of work takes, from the drone with the most
 //!   work left, the tail of its rows or of its Close tour, whichever lets the two finish
@@ -25,13 +27,13 @@
 //!
 //! | drones | dropout 0 (seed 0) | dropout 0.0005 (seeds 0..8) |
 //! |---|---|---|
-//! | 1 | 11096, 2.30 | 11096, 2.30 (no failure can happen) |
-//! | 3 | 4052, 2.54 | 7197, 4.33 |
-//! | 8 | 1854, 2.40 | 2037, 2.61 |
+//! | 1 | 11078, 2.30 | 11078, 2.30 (no failure can happen) |
+//! | 3 | 4039, 2.54 | 7161, 4.32 |
+//! | 8 | 1839, 2.39 | 2017, 2.60 |
 //!
 //! Every run completes. The lower bound is weak on sparse maps (it counts a Far cell as an
-//! eighth of an action): with 3 drones the ratio is 3.01 on the 70 sparse maps (mean 3512)
-//! and 1.43 on the 29 dense ones (mean 5356). On the sparse maps the drones spend about
+//! eighth of an action): with 3 drones the ratio is 3.01 on the 70 sparse maps (mean 3515)
+//! and 1.42 on the 29 dense ones (mean 5305). On the sparse maps the drones spend about
 //! 57 % of their time at High (4.5 steps per cell revealed: ragged rows, travel) and the rest
 //! on Close tours (about 23 steps per Close cell, of which 10 cover it). Those tours are
 //! near what tours can do: a Close cell's own share of its tour (what the tour saves
@@ -258,7 +260,10 @@ impl Plan {
                 let row = &self.rows[r];
                 let goal = match mode {
                     Mode::High => high_goal(row, at, info),
-                    Mode::Low => low_goal(row, at, info),
+                    Mode::Low => {
+                        let next = agent.rows.front().map(|&n| self.rows[n].anchor());
+                        low_goal(row, at, next, info)
+                    }
                 };
                 if goal.is_some() {
                     return goal;
@@ -294,7 +299,17 @@ impl Plan {
                 agent.close.pop_front();
             }
             if let Some(&r) = agent.rows.front() {
-                let mode = strategy.choose(&agent.window, team);
+                // Before any row is seen, the drone's own cell (the start) is the only
+                // evidence: a Close start sweeps Low, a Far one scans High (on the nominal
+                // maps, 3 drones, against always High: dense 5334 -> 5305, sparse 3512 ->
+                // 3515; always Low: dense 5287, sparse 3527).
+                let blind = match info.get(at.ground) {
+                    Some(PatchInfo::FullyObserved(p)) if p.detail() == DetailReq::Close => {
+                        Mode::Low
+                    }
+                    _ => Mode::High,
+                };
+                let mode = strategy.choose(&agent.window, team, blind);
                 // Turning to Low, first cover the Close cells left by the High rows just
                 // behind: a Low drone is near them now, and would come back for them at the
                 // end (measured on the dense nominal maps, those trips back were most of
@@ -415,13 +430,52 @@ fn high_goal(row: &Row, at: DronePosition, info: &EnvironmentInfo) -> Option<Dro
     Some(high(sight.unwrap_or(first)))
 }
 
-/// The nearest cell of `row` not yet covered, to be visited at Low.
-fn low_goal(row: &Row, at: DronePosition, info: &EnvironmentInfo) -> Option<DronePosition> {
-    row.cells
+/// The first cell of the shortest Low path from `at` through the cells of `row` not yet
+/// covered, counting the step from its last cell to `next` (the next row's anchor). A row
+/// has at most three cells, so every order is tried. Nearest-cell-first would start a row
+/// in its middle and cross it again, and would pick a lane's last row's exit side blindly
+/// (3 drones on the nominal maps: dense 5356 -> 5334, sparse unchanged).
+fn low_goal(
+    row: &Row,
+    at: DronePosition,
+    next: Option<Position>,
+    info: &EnvironmentInfo,
+) -> Option<DronePosition> {
+    let mut left: Vec<Position> = row
+        .cells
         .iter()
-        .filter(|&&c| !info.get(c).is_some_and(PatchInfo::is_fully_observed))
-        .min_by_key(|&&c| octile(at.ground, c))
-        .map(|&c| low(c))
+        .copied()
+        .filter(|&c| !info.get(c).is_some_and(PatchInfo::is_fully_observed))
+        .collect();
+    let mut best = (u64::MAX, *left.first()?);
+    for i in 0..left.len() {
+        let first = left.swap_remove(i);
+        let length = shortest_path(first, &mut left, next) + octile(at.ground, first);
+        if length < best.0 {
+            best = (length, first);
+        }
+        left.push(first);
+        let last = left.len() - 1;
+        left.swap(i, last);
+    }
+    Some(low(best.1))
+}
+
+/// The length of the shortest path from `from` through every cell of `left` (reordered
+/// and restored), then to `end`.
+fn shortest_path(from: Position, left: &mut Vec<Position>, end: Option<Position>) -> u64 {
+    if left.is_empty() {
+        return end.map_or(0, |e| octile(from, e));
+    }
+    let mut best = u64::MAX;
+    for i in 0..left.len() {
+        let c = left.swap_remove(i);
+        best = best.min(octile(from, c) + shortest_path(c, left, end));
+        left.push(c);
+        let last = left.len() - 1;
+        left.swap(i, last);
+    }
+    best
 }
 
 /// The nearest cell anywhere that is not covered yet.

@@ -64,15 +64,15 @@ pub(super) struct Strategy {
 
 impl Strategy {
     /// The mode for the next row, from the drone's window and the team's totals
-    /// `(close, seen)`. With nothing seen yet it scans High: that is what learns fastest.
-    pub fn choose(&self, window: &DensityWindow, team: (u64, u64)) -> Mode {
+    /// `(close, seen)`; `blind` when too little has been seen for either.
+    pub fn choose(&self, window: &DensityWindow, team: (u64, u64), blind: Mode) -> Mode {
         let (close, seen) = window.counts();
         let density = if seen >= self.min_seen {
             f64::from(close) / f64::from(seen)
         } else if team.1 >= u64::from(self.min_seen) {
             team.0 as f64 / team.1 as f64
         } else {
-            return Mode::High;
+            return blind;
         };
         if density >= self.close_density {
             Mode::Low
@@ -93,14 +93,15 @@ mod tests {
             min_seen: 6,
         };
         let mut window = DensityWindow::new(2);
-        assert_eq!(strategy.choose(&window, (0, 0)), Mode::High);
-        assert_eq!(strategy.choose(&window, (9, 10)), Mode::Low);
+        assert_eq!(strategy.choose(&window, (0, 0), Mode::High), Mode::High);
+        assert_eq!(strategy.choose(&window, (0, 5), Mode::Low), Mode::Low);
+        assert_eq!(strategy.choose(&window, (9, 10), Mode::High), Mode::Low);
         window.record(3, 3);
         window.record(3, 3);
-        assert_eq!(strategy.choose(&window, (0, 10)), Mode::Low);
+        assert_eq!(strategy.choose(&window, (0, 10), Mode::High), Mode::Low);
         window.record(0, 3);
         window.record(0, 3);
         assert_eq!(window.counts(), (0, 6));
-        assert_eq!(strategy.choose(&window, (10, 10)), Mode::High);
+        assert_eq!(strategy.choose(&window, (10, 10), Mode::High), Mode::High);
     }
 }
