@@ -7,6 +7,8 @@
 //! - Row by row, a drone scans High or sweeps Low, from the Close density in its recent
 //!   window ([`strategy`]); before anything is known, from whether its start cell is Close.
 //!   A Low drone covers a row's cells in the shortest order, ending beside the next row.
+//!   Before a jump to a row that is not beside the last one, a drone orders the rows it has
+//!   left afresh from where it is ([`order`]): the greedy walk leaves runs behind.
 //!   Close cells it classifies from High join its own list. When it turns to Low it first
 //!   covers those within 3 cells (it would come back for them at the end: on the dense maps
 //!   those trips were most of the moves that covered nothing); it covers the rest at the end
@@ -27,13 +29,13 @@
 //!
 //! | drones | dropout 0 (seed 0) | dropout 0.0005 (seeds 0..8) |
 //! |---|---|---|
-//! | 1 | 11078, 2.30 | 11078, 2.30 (no failure can happen) |
-//! | 3 | 4039, 2.54 | 7161, 4.32 |
-//! | 8 | 1839, 2.39 | 2017, 2.60 |
+//! | 1 | 11023, 2.28 | 11023, 2.28 (no failure can happen) |
+//! | 3 | 4020, 2.53 | 7065, 4.26 |
+//! | 8 | 1814, 2.36 | 1988, 2.56 |
 //!
 //! Every run completes. The lower bound is weak on sparse maps (it counts a Far cell as an
-//! eighth of an action): with 3 drones the ratio is 3.01 on the 70 sparse maps (mean 3515)
-//! and 1.42 on the 29 dense ones (mean 5305). On the sparse maps the drones spend about
+//! eighth of an action): with 3 drones the ratio is 3.00 on the 70 sparse maps (mean 3507)
+//! and 1.40 on the 29 dense ones (mean 5260). On the sparse maps the drones spend about
 //! 57 % of their time at High (4.5 steps per cell revealed: ragged rows, travel) and the rest
 //! on Close tours (about 23 steps per Close cell, of which 10 cover it). Those tours are
 //! near what tours can do: a Close cell's own share of its tour (what the tour saves
@@ -45,6 +47,7 @@
 
 mod close_tour;
 mod motion;
+mod order;
 mod rebalance;
 mod strategy;
 mod territory;
@@ -60,6 +63,7 @@ use super::{PersistentPolicy, Policy};
 use crate::planning::{GroundDistance, octile};
 use close_tour::short_tour;
 use motion::Motion;
+use order::{RUN_GAP, walk_order};
 use strategy::{DensityWindow, Mode, Strategy};
 use territory::{Row, balanced_cuts, lane_rows};
 
@@ -297,6 +301,19 @@ impl Plan {
                 .is_some_and(|&c| info.get(c).is_some_and(PatchInfo::is_fully_observed))
             {
                 agent.close.pop_front();
+            }
+            // About to jump to a row away from this one: order what is left afresh from
+            // here ([`order`]), since the walk it was cut from left runs behind. Measured on
+            // the nominal maps: 3 drones dense 5301 -> 5260, sparse 3515 -> 3507; 1 drone
+            // 11078 -> 11023; 8 drones 1839 -> 1814. Reordering each piece once when it is
+            // planned instead: dense 5262 but sparse 3541.
+            if agent
+                .rows
+                .front()
+                .is_some_and(|&r| octile(at.ground, self.rows[r].anchor()) > RUN_GAP)
+            {
+                let ids: Vec<usize> = agent.rows.iter().copied().collect();
+                agent.rows = walk_order(&self.rows, &ids, at.ground);
             }
             if let Some(&r) = agent.rows.front() {
                 // Before any row is seen, the drone's own cell (the start) is the only

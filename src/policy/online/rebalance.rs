@@ -141,19 +141,30 @@ fn fair_keep(plan: &Plan, v: usize, at: Position, params: &OnlineParams) -> (u64
         _ => params.cell_cost,
     };
     let cost = |r: usize| per_cell * plan.rows[r].cells.len() as u64;
+    // The jump onto row `i` beyond the step between neighbouring rows, which the cells'
+    // cost already counts: a piece chained across gaps can end in scattered rows, and the
+    // victim saves those jumps when it gives them away (3 drones, dense maps: 5305 -> 5301).
+    let jump = |i: usize| {
+        let (a, b) = (plan.rows[rows[i - 1]].anchor(), plan.rows[rows[i]].anchor());
+        octile(a, b).saturating_sub(LOW_CELL_COST)
+    };
     let close = CLOSE_COST * agent.close.len() as u64;
-    let total: u64 = rows.iter().map(|&r| cost(r)).sum::<u64>() + close;
+    let total: u64 =
+        rows.iter().map(|&r| cost(r)).sum::<u64>() + (1..n).map(jump).sum::<u64>() + close;
     let (mut best, mut best_keep) = (total, n);
+    // The tail's work with the jumps inside it, and the victim's saving (that and the
+    // jump onto the tail).
     let mut tail = 0;
     for keep in (1..n).rev() {
-        tail += cost(rows[keep]);
+        let saved = tail + cost(rows[keep]) + jump(keep);
         let first = plan.rows[rows[keep]].anchor();
         let last = plan.rows[rows[n - 1]].anchor();
         let travel = octile(at, first).min(octile(at, last));
-        let span = (total - tail).max(travel + tail);
+        let span = (total - saved).max(travel + tail + cost(rows[keep]));
         if span < best {
             (best, best_keep) = (span, keep);
         }
+        tail = saved;
     }
     (best, best_keep)
 }
