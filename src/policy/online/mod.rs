@@ -5,11 +5,15 @@
 //!   gets a contiguous piece of that walk, balanced by estimated work including the travel
 //!   from the shared start, and walks it from whichever end is nearer the start.
 //! - Row by row, a drone scans High or sweeps Low, from the Close density in its recent
-//!   window ([`strategy`]). Close cells it classifies from High join its own list. When it
-//!   turns to Low it first covers those within 3 cells (it would come back for them at the
-//!   end: on the dense maps those trips were most of the moves that covered nothing); it
-//!   covers the rest at the end with a short tour ([`close_tour`]: nearest neighbour, 2-opt
-//!   and Or-opt over exact ground distances, then a few double-bridge kicks).
+//!   window ([`strategy`]); before anything is known, from whether its start cell is Close.
+//!   A Low drone covers a row's cells in the shortest order, ending beside the next row.
+//!   Before a jump to a row that is not beside the last one, a drone orders the rows it has
+//!   left afresh from where it is ([`order`]): the greedy walk leaves runs behind.
+//!   Close cells it classifies from High join its own list. When it turns to Low it first
+//!   covers those within 3 cells (it would come back for them at the end: on the dense maps
+//!   those trips were most of the moves that covered nothing); it covers the rest at the end
+//!   with a short tour ([`close_tour`]: nearest neighbour, 2-opt and Or-opt over exact
+//!   ground distances, then a few double-bridge kicks).
 //! - A drone that fails leaves its unfinished rows and Close cells to the live drone whose
 //!   work ends nearest. A drone that runs out of work takes, from the drone with the most
 //!   work left, the tail of its rows or of its Close tour, whichever lets the two finish
@@ -25,24 +29,27 @@
 //!
 //! | drones | dropout 0 (seed 0) | dropout 0.0005 (seeds 0..8) |
 //! |---|---|---|
-//! | 1 | 11003, 1.81 | 11003, 1.81 (no failure can happen) |
-//! | 3 | 3976, 2.00 | 7053, 3.42 |
-//! | 8 | 1806, 2.21 | 1981, 2.39 |
+//! | 1 | 10968, 1.80 | 10968, 1.80 (no failure can happen) |
+//! | 3 | 3958, 1.99 | 6990, 3.39 |
+//! | 8 | 1783, 2.18 | 1953, 2.36 |
 //!
 //! Every run completes. With 3 drones the ratio is 2.39 on the 37 scattered sparse maps
-//! (Bernoulli, about 20 % Close; mean 4262), 2.10 on the 33 clustered ones (mean 2548) and 1.39
-//! on the 29 dense ones (mean 5235). On the 70 sparse maps the drones spend about 51 % of their
+//! (Bernoulli, about 20 % Close; mean 4270), 2.08 on the 33 clustered ones (mean 2531) and 1.38
+//! on the 29 dense ones (mean 5182). On the 70 sparse maps the drones spend about 51 % of their
 //! time at High (4.5 steps per cell revealed; 6 % of all time in High moves that reveal
-//! nothing) and the rest on Close tours (about 23 steps per Close cell, of which 11 cover it).
-//! Those tours are near what tours can do: a Close cell's own share of its tour (what the tour
-//! saves without it) is 7 steps on average, 31 only for a cell with no other Close cell within
-//! 2; so covering cells on the way costs more than it saves: on the spot under the High path
-//! (Descend, Ascend) made the sparse maps slower (3577 -> 3805), and a Low pass back along each
-//! 3-wide lane costs 27.6 steps per Close cell against 20.3 for one tour through them all (an
-//! offline model of the sparse maps, octile distances).
+//! nothing) and the rest on Close tours (about 23 steps per Close cell, of which 11 cover it);
+//! on the dense ones 90 % of the time goes to Low moves that cover a cell and 10 % to Low moves
+//! that cover nothing, over half of those in the last quarter of the run. Those tours are near
+//! what tours can do: a Close cell's own share of its tour (what the tour saves without it) is
+//! 7 steps on average, 31 only for a cell with no other Close cell within 2; so covering cells
+//! on the way costs more than it saves: on the spot under the High path (Descend, Ascend) made
+//! the sparse maps slower (3577 -> 3805), and a Low pass back along each 3-wide lane costs 27.6
+//! steps per Close cell against 20.3 for one tour through them all (an offline model of the
+//! sparse maps, octile distances).
 
 mod close_tour;
 mod motion;
+mod order;
 mod rebalance;
 mod strategy;
 mod territory;
@@ -58,6 +65,7 @@ use super::{PersistentPolicy, Policy};
 use crate::planning::{GroundDistance, octile};
 use close_tour::short_tour;
 use motion::Motion;
+use order::{RUN_GAP, walk_order};
 use strategy::{DensityWindow, Mode, Strategy};
 use territory::{Row, territories};
 
@@ -257,7 +265,10 @@ impl Plan {
                 let row = &self.rows[r];
                 let goal = match mode {
                     Mode::High => high_goal(row, at, info),
-                    Mode::Low => low_goal(row, at, info),
+                    Mode::Low => {
+                        let next = agent.rows.front().map(|&n| self.rows[n].anchor());
+                        low_goal(row, at, next, info)
+                    }
                 };
                 if goal.is_some() {
                     return goal;
@@ -292,8 +303,31 @@ impl Plan {
             {
                 agent.close.pop_front();
             }
+            // About to jump to a row away from this one: order what is left afresh from
+            // here ([`order`]), since the walk it was cut from left runs behind. Measured on
+            // the nominal maps: 3 drones dense 5301 -> 5260, sparse 3515 -> 3507; 1 drone
+            // 11078 -> 11023; 8 drones 1839 -> 1814. Reordering each piece once when it is
+            // planned instead: dense 5262 but sparse 3541.
+            if agent
+                .rows
+                .front()
+                .is_some_and(|&r| octile(at.ground, self.rows[r].anchor()) > RUN_GAP)
+            {
+                let ids: Vec<usize> = agent.rows.iter().copied().collect();
+                agent.rows = walk_order(&self.rows, &ids, at.ground);
+            }
             if let Some(&r) = agent.rows.front() {
-                let mode = strategy.choose(&agent.window, team);
+                // Before any row is seen, the drone's own cell (the start) is the only
+                // evidence: a Close start sweeps Low, a Far one scans High (on the nominal
+                // maps, 3 drones, against always High: dense 5334 -> 5305, sparse 3512 ->
+                // 3515; always Low: dense 5287, sparse 3527).
+                let blind = match info.get(at.ground) {
+                    Some(PatchInfo::FullyObserved(p)) if p.detail() == DetailReq::Close => {
+                        Mode::Low
+                    }
+                    _ => Mode::High,
+                };
+                let mode = strategy.choose(&agent.window, team, blind);
                 // Turning to Low, first cover the Close cells left by the High rows just
                 // behind: a Low drone is near them now, and would come back for them at the
                 // end (measured on the dense nominal maps, those trips back were most of
@@ -407,13 +441,52 @@ fn high_goal(row: &Row, at: DronePosition, info: &EnvironmentInfo) -> Option<Dro
     .map(high)
 }
 
-/// The nearest cell of `row` not yet covered, to be visited at Low.
-fn low_goal(row: &Row, at: DronePosition, info: &EnvironmentInfo) -> Option<DronePosition> {
-    row.cells
+/// The first cell of the shortest Low path from `at` through the cells of `row` not yet
+/// covered, counting the step from its last cell to `next` (the next row's anchor). A row
+/// has at most three cells, so every order is tried. Nearest-cell-first would start a row
+/// in its middle and cross it again, and would pick a lane's last row's exit side blindly
+/// (3 drones on the nominal maps: dense 5356 -> 5334, sparse unchanged).
+fn low_goal(
+    row: &Row,
+    at: DronePosition,
+    next: Option<Position>,
+    info: &EnvironmentInfo,
+) -> Option<DronePosition> {
+    let mut left: Vec<Position> = row
+        .cells
         .iter()
-        .filter(|&&c| !info.get(c).is_some_and(PatchInfo::is_fully_observed))
-        .min_by_key(|&&c| octile(at.ground, c))
-        .map(|&c| low(c))
+        .copied()
+        .filter(|&c| !info.get(c).is_some_and(PatchInfo::is_fully_observed))
+        .collect();
+    let mut best = (u64::MAX, *left.first()?);
+    for i in 0..left.len() {
+        let first = left.swap_remove(i);
+        let length = shortest_path(first, &mut left, next) + octile(at.ground, first);
+        if length < best.0 {
+            best = (length, first);
+        }
+        left.push(first);
+        let last = left.len() - 1;
+        left.swap(i, last);
+    }
+    Some(low(best.1))
+}
+
+/// The length of the shortest path from `from` through every cell of `left` (reordered
+/// and restored), then to `end`.
+fn shortest_path(from: Position, left: &mut Vec<Position>, end: Option<Position>) -> u64 {
+    if left.is_empty() {
+        return end.map_or(0, |e| octile(from, e));
+    }
+    let mut best = u64::MAX;
+    for i in 0..left.len() {
+        let c = left.swap_remove(i);
+        best = best.min(octile(from, c) + shortest_path(c, left, end));
+        left.push(c);
+        let last = left.len() - 1;
+        left.swap(i, last);
+    }
+    best
 }
 
 /// The nearest cell anywhere that is not covered yet.
