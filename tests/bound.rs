@@ -444,3 +444,79 @@ fn cli_refuses_bad_input_with_one_line() {
         format!("oprc: --exact handles maps up to {MAX_EXACT_CELLS} cells; this one has 2304\n")
     );
 }
+
+/// The maps of `datasets/oprc_env`: every example and generated map, and every twentieth
+/// nominal map (all 100 would take minutes in a debug build).
+fn dataset_maps() -> Vec<PathBuf> {
+    let root = examples().join("..");
+    let mut maps = Vec::new();
+    for (folder, every) in [("examples", 1), ("generated", 1), ("nominal", 20)] {
+        let mut names: Vec<PathBuf> = std::fs::read_dir(root.join(folder))
+            .expect("dataset folder")
+            .map(|e| e.expect("dataset entry").path())
+            .filter(|p| p.extension().is_some_and(|x| x == "env"))
+            .collect();
+        names.sort();
+        maps.extend(names.into_iter().step_by(every));
+    }
+    maps
+}
+
+/// Issue 5: the bound is at most every coverage time any registered policy achieves on the
+/// datasets, with 1, 3 and 8 drones, and with 3 drones under dropout. `random` runs only on the
+/// small maps: on the others it rarely completes, and an incomplete run has no time to check.
+#[test]
+fn every_policy_on_the_datasets_takes_at_least_the_bound() {
+    use rayon::prelude::*;
+    let mut runs = Vec::new();
+    for path in dataset_maps() {
+        let env = env_file::read(&path).expect("dataset map parses");
+        for entry in registry().iter().filter(|e| e.name != "script") {
+            if entry.name == "random" && env.footprint().positions().len() > 300 {
+                continue;
+            }
+            for (drones, dropout) in [(1, 0.0), (3, 0.0), (3, 0.0005), (8, 0.0)] {
+                runs.push((path.clone(), env.clone(), entry.name, drones, dropout));
+            }
+        }
+    }
+    let checked: usize = runs
+        .par_iter()
+        .map(|(path, env, name, drones, dropout)| {
+            let start = env.footprint().default_start();
+            let policy = build(
+                &PolicySpec::named(name),
+                &PolicyContext {
+                    drones: *drones,
+                    seed: 1,
+                },
+            )
+            .expect("policy builds");
+            let config = ScenarioConfig {
+                drones: *drones,
+                dropout: *dropout,
+                seed: 1,
+                ..ScenarioConfig::default()
+            };
+            // Disconnected maps are refused; nothing to check there.
+            let Ok(scenario) = Scenario::new(Arc::new(env.clone()), policy, &config) else {
+                return 0;
+            };
+            let (outcome, _) = scenario.run();
+            if !outcome.completed {
+                return 0;
+            }
+            let bound = lower_bound(env, start, *drones).value();
+            assert!(
+                bound <= outcome.time,
+                "{} × {name} × {drones} drones × dropout {dropout}: {} < bound {bound}",
+                path.display(),
+                outcome.time
+            );
+            1
+        })
+        .sum();
+    // 1690 completed runs today; the floor guards against a dataset folder going missing
+    // and the test checking next to nothing.
+    assert!(checked > 1500, "only {checked} runs checked");
+}
