@@ -168,7 +168,7 @@ fn online_three_drone_coverage_time_on_the_sample_is_unchanged() {
         .iter()
         .map(|name| run(&load(&nominal(name)), &config(3)).time)
         .sum();
-    assert_eq!(total, 38138);
+    assert_eq!(total, 38094);
 }
 
 #[test]

@@ -3,7 +3,8 @@
 //! - The footprint is cut into 3-wide lanes walked boustrophedon-wise and chained across
 //!   gaps, their layout chosen by simulating the team's High walk ([`territory`]); each drone
 //!   gets a contiguous piece of that walk, balanced by estimated work including the travel
-//!   from the shared start, and walks it from whichever end is nearer the start.
+//!   from the shared start and half of each jump inside the piece, and walks it from
+//!   whichever end is nearer the start.
 //! - Row by row, a drone scans High or sweeps Low, from the Close density in its recent
 //!   window ([`strategy`]); before anything is known, from whether its start cell is Close.
 //!   A Low drone covers a row's cells in the shortest order, ending beside the next row.
@@ -30,8 +31,8 @@
 //! | drones | dropout 0 (seed 0) | dropout 0.0005 (seeds 0..8) |
 //! |---|---|---|
 //! | 1 | 10968, 1.80 | 10968, 1.80 (no failure can happen) |
-//! | 3 | 3958, 1.99 | 6990, 3.39 |
-//! | 8 | 1783, 2.18 | 1953, 2.36 |
+//! | 3 | 3944, 1.98 | 6980, 3.38 |
+//! | 8 | 1751, 2.14 | 1927, 2.32 |
 //!
 //! Every run completes. With 3 drones the ratio is 2.39 on the 37 scattered sparse maps
 //! (Bernoulli, about 20 % Close; mean 4270), 2.08 on the 33 clustered ones (mean 2531) and 1.38

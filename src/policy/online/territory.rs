@@ -10,7 +10,8 @@
 //! Measured on the 99 valid nominal maps with 3 drones (mean coverage time): 4082 before,
 //! 4064 with 2-opt, 4051 choosing lanes by the soonest piece finish, 4046 with Or-opt of
 //! short segments, 4028 with the team walk, 4024 with Or-opt of every segment (then 4007
-//! with drones travelling Low to their first High row, in `motion`). Tried and
+//! with drones travelling Low to their first High row, in `motion`; later 3958 -> 3944,
+//! 8 drones 1783 -> 1751, counting half of each jump inside a piece when balancing). Tried and
 //! left out: diagonal lanes (five new cells per 14-step move; sparse maps 3512 -> 3459 but
 //! dense ones 5344 -> 5759, since a Low sweep of a diagonal row needs a diagonal move per
 //! five cells), chains closed back to the start (4035), cut variants chosen by the team walk
@@ -349,11 +350,17 @@ fn lanes(footprint: &Footprint, transposed: bool, phase: i32) -> Vec<Row> {
 
 /// Cuts `rows` (in walking order) into at most `drones` contiguous pieces so that the largest
 /// of "travel from `start` to the piece + its estimated work" is as small as a greedy cut can
-/// make it. Work is `cell_cost` steps per cell; travel is the octile distance in steps.
+/// make it. Work is `cell_cost` steps per cell plus half of each jump between rows that are
+/// not beside each other; travel is the octile distance in steps.
 /// Returns the end index (exclusive) of each piece; pieces may be empty.
 fn balanced_cuts(rows: &[Row], start: Position, drones: usize, cell_cost: u64) -> Vec<usize> {
     let cost = |r: &Row| cell_cost * r.cells.len() as u64;
     let travel = |r: &Row| octile(start, r.anchor());
+    // The jump to a row not beside the one before: a piece holding scattered runs is more
+    // work than its cells say. Half of it is counted (the drones re-chain their rows, and a
+    // jump often crosses rows seen on the way); counting all of it, or a quarter, or three
+    // quarters, measured worse (3 drones 3947, 3961, 3949 against 3944).
+    let jump = |i: usize| octile(rows[i - 1].anchor(), rows[i].anchor()).saturating_sub(10) / 2;
     // Greedy: each piece takes rows while its span stays within `limit`.
     let cut = |limit: u64| -> Vec<usize> {
         let mut ends = Vec::with_capacity(drones);
@@ -363,16 +370,18 @@ fn balanced_cuts(rows: &[Row], start: Position, drones: usize, cell_cost: u64) -
             let to_first = travel(&rows[i]);
             let mut work = cost(&rows[i]);
             i += 1;
-            while i < rows.len() && to_first.min(travel(&rows[i])) + work + cost(&rows[i]) <= limit
-            {
-                work += cost(&rows[i]);
+            while i < rows.len() && {
+                let more = cost(&rows[i]) + jump(i);
+                to_first.min(travel(&rows[i])) + work + more <= limit
+            } {
+                work += cost(&rows[i]) + jump(i);
                 i += 1;
             }
             ends.push(i);
         }
         ends
     };
-    let total: u64 = rows.iter().map(cost).sum();
+    let total: u64 = rows.iter().map(cost).sum::<u64>() + (1..rows.len()).map(jump).sum::<u64>();
     let far = rows.iter().map(travel).max().unwrap_or(0);
     let (mut lo, mut hi) = (0, total + far + 1);
     while lo < hi {
@@ -416,11 +425,17 @@ mod tests {
 
     #[test]
     fn pieces_cover_every_row_and_far_pieces_are_shorter() {
-        // A 30 × 3 strip: one East–West lane of 30 rows of 3 cells.
+        // A 30 × 3 strip. Whatever lanes the team walk picks, the pieces hold every row.
         let env = parse(&format!("{0}\n{0}\n{0}\n", "L".repeat(30))).unwrap();
         let (rows, ends) = territories(env.footprint(), (0, 0), 3, 6);
-        assert_eq!(rows.len(), 30);
         assert_eq!(ends.len(), 3);
+        assert_eq!(ends[2], rows.len());
+        assert_eq!(rows.iter().map(|r| r.cells.len()).sum::<usize>(), 90);
+        // Cut as one East–West lane of 30 rows of 3 cells (no jumps inside it), the pieces
+        // farther from the start are shorter.
+        let lane = lanes(env.footprint(), true, 0);
+        assert_eq!(lane.len(), 30);
+        let ends = balanced_cuts(&lane, (0, 0), 3, 6);
         assert_eq!(ends[2], 30);
         let sizes = [ends[0], ends[1] - ends[0], ends[2] - ends[1]];
         assert!(sizes[0] > sizes[1] && sizes[1] > sizes[2], "{sizes:?}");
