@@ -17,7 +17,7 @@
 //!   ground distances, then a few double-bridge kicks).
 //! - A drone that fails leaves its unfinished rows and Close cells to the live drone whose
 //!   work ends nearest. A drone that runs out of work takes, from the drone with the most
-//!   work left, the tail of its rows or of its Close tour, whichever lets the two finish
+//!   work left (the jumps between its rows counted), the tail of its rows or of its Close tour, whichever lets the two finish
 //!   together soonest, its travel to the tail counted ([`rebalance`]); with nothing worth
 //!   splitting it covers the nearest cell left.
 //!
@@ -31,8 +31,8 @@
 //! | drones | dropout 0 (seed 0) | dropout 0.0005 (seeds 0..8) |
 //! |---|---|---|
 //! | 1 | 10968, 1.80 | 10968, 1.80 (no failure can happen) |
-//! | 3 | 3944, 1.98 | 6980, 3.38 |
-//! | 8 | 1751, 2.14 | 1927, 2.32 |
+//! | 3 | 3942, 1.98 | 6979, 3.38 |
+//! | 8 | 1750, 2.14 | 1925, 2.32 |
 //!
 //! Every run completes. With 3 drones the ratio is 2.39 on the 37 scattered sparse maps
 //! (Bernoulli, about 20 % Close; mean 4270), 2.08 on the 33 clustered ones (mean 2531) and 1.38

@@ -18,7 +18,8 @@ fn remaining(plan: &Plan, agent: &Agent, params: &OnlineParams) -> u64 {
     params.cell_cost * cells as u64 + CLOSE_COST * agent.close.len() as u64
 }
 
-/// Gives idle agent `thief` (at `at`) work from another agent; false when no piece is worth
+/// Gives idle agent `thief` (at `at`) work from the agent with the most work left (its
+/// cells, Close cells and the jumps between its rows); false when no piece is worth
 /// splitting. A failed drone's work is taken before a live drone's: nobody else will do it.
 pub(super) fn take_over(
     plan: &mut Plan,
@@ -31,7 +32,19 @@ pub(super) fn take_over(
         .filter(|&v| v != thief)
         .map(|v| {
             let agent = &plan.agents[v];
-            let work = remaining(plan, agent, params);
+            // The jumps between its rows are work too: a victim holding scattered runs
+            // finishes later than its cells say (3 drones 3943.7 -> 3941.6, 8 drones
+            // 1751.1 -> 1749.8).
+            let jumps: u64 = agent
+                .rows
+                .iter()
+                .zip(agent.rows.iter().skip(1))
+                .map(|(&a, &b)| {
+                    octile(plan.rows[a].anchor(), plan.rows[b].anchor())
+                        .saturating_sub(LOW_CELL_COST)
+                })
+                .sum();
+            let work = remaining(plan, agent, params) + jumps;
             (v, !agent.alive, work)
         })
         .filter(|&(_, orphan, work)| work > 0 && (orphan || work >= params.steal_min))
