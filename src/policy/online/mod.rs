@@ -34,13 +34,13 @@
 //! | 3 | 3942, 1.98 | 6979, 3.38 |
 //! | 8 | 1750, 2.14 | 1925, 2.32 |
 //!
-//! Every run completes. With 3 drones the ratio is 2.39 on the 37 scattered sparse maps
-//! (Bernoulli, about 20 % Close; mean 4270), 2.08 on the 33 clustered ones (mean 2531) and 1.38
-//! on the 29 dense ones (mean 5182). On the 70 sparse maps the drones spend about 51 % of their
+//! Every run completes. With 3 drones the ratio is 2.38 on the 37 scattered sparse maps
+//! (Bernoulli, about 20 % Close; mean 4247), 2.07 on the 33 clustered ones (mean 2519) and 1.37
+//! on the 29 dense ones (mean 5170). On the 70 sparse maps the drones spend about 51 % of their
 //! time at High (4.5 steps per cell revealed; 6 % of all time in High moves that reveal
 //! nothing) and the rest on Close tours (about 23 steps per Close cell, of which 11 cover it);
 //! on the dense ones 90 % of the time goes to Low moves that cover a cell and 10 % to Low moves
-//! that cover nothing, over half of those in the last quarter of the run. Those tours are near
+//! that cover nothing, half of those in the last quarter of the run. Those tours are near
 //! what tours can do: a Close cell's own share of its tour (what the tour saves without it) is
 //! 7 steps on average, 31 only for a cell with no other Close cell within 2; so covering cells
 //! on the way costs more than it saves: on the spot under the High path (Descend, Ascend) made
