@@ -7,10 +7,16 @@ use crate::planning::octile;
 use crate::world::{PatchInfo, Position, WorldView};
 
 use super::strategy::Mode;
+use super::territory::jump;
 use super::{Agent, CLOSE_COST, OnlineParams, Plan, short_tour};
 
 /// Steps per cell of a row swept Low.
 const LOW_CELL_COST: u64 = 10;
+
+/// [`jump`] between rows `a` and `b` of the plan.
+fn jump_between(plan: &Plan, a: usize, b: usize) -> u64 {
+    jump(&plan.rows[a], &plan.rows[b])
+}
 
 /// Estimated steps of work an agent still has.
 fn remaining(plan: &Plan, agent: &Agent, params: &OnlineParams) -> u64 {
@@ -39,10 +45,7 @@ pub(super) fn take_over(
                 .rows
                 .iter()
                 .zip(agent.rows.iter().skip(1))
-                .map(|(&a, &b)| {
-                    octile(plan.rows[a].anchor(), plan.rows[b].anchor())
-                        .saturating_sub(LOW_CELL_COST)
-                })
+                .map(|(&a, &b)| jump_between(plan, a, b))
                 .sum();
             let work = remaining(plan, agent, params) + jumps;
             (v, !agent.alive, work)
@@ -157,10 +160,7 @@ fn fair_keep(plan: &Plan, v: usize, at: Position, params: &OnlineParams) -> (u64
     // The jump onto row `i` beyond the step between neighbouring rows, which the cells'
     // cost already counts: a piece chained across gaps can end in scattered rows, and the
     // victim saves those jumps when it gives them away (3 drones, dense maps: 5305 -> 5301).
-    let jump = |i: usize| {
-        let (a, b) = (plan.rows[rows[i - 1]].anchor(), plan.rows[rows[i]].anchor());
-        octile(a, b).saturating_sub(LOW_CELL_COST)
-    };
+    let jump = |i: usize| jump_between(plan, rows[i - 1], rows[i]);
     let close = CLOSE_COST * agent.close.len() as u64;
     let total: u64 =
         rows.iter().map(|&r| cost(r)).sum::<u64>() + (1..n).map(jump).sum::<u64>() + close;

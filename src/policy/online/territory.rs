@@ -34,6 +34,12 @@ pub(super) struct Row {
     pub along: (i32, i32),
 }
 
+/// The flight from row `a` to row `b` beyond the one 10-step move between neighbouring
+/// rows, which a row's cell cost already counts: 0 for neighbours.
+pub(super) fn jump(a: &Row, b: &Row) -> u64 {
+    octile(a.anchor(), b.anchor()).saturating_sub(10)
+}
+
 impl Row {
     /// Where the row is, for estimating travel to it.
     pub fn anchor(&self) -> Position {
@@ -360,7 +366,7 @@ fn balanced_cuts(rows: &[Row], start: Position, drones: usize, cell_cost: u64) -
     // work than its cells say. Half of it is counted (the drones re-chain their rows, and a
     // jump often crosses rows seen on the way); counting all of it, or a quarter, or three
     // quarters, measured worse (3 drones 3947, 3961, 3949 against 3944).
-    let jump = |i: usize| octile(rows[i - 1].anchor(), rows[i].anchor()).saturating_sub(10) / 2;
+    let jump = |i: usize| jump(&rows[i - 1], &rows[i]) / 2;
     // Greedy: each piece takes rows while its span stays within `limit`.
     let cut = |limit: u64| -> Vec<usize> {
         let mut ends = Vec::with_capacity(drones);
