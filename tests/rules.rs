@@ -6,9 +6,9 @@ use std::sync::Arc;
 use oprc::formats::env_file::parse;
 use oprc::policy::{HistoryPlayback, Policy};
 use oprc::world::{
-    Action, Altitude, CardinalDir, DetailReq, Drone, DronePosition, DroneStatus, Failure,
-    HistoryEntry, IntercardinalDir, NextActions, Patch, PatchInfo, Position, Scenario,
-    ScenarioConfig, Stepping, Time, VerticalDir, WorldView,
+    Action, CardinalDir, DetailReq, Drone, DronePosition, DroneStatus, Failure, HistoryEntry,
+    IntercardinalDir, NextActions, Patch, PatchInfo, Scenario, ScenarioConfig, Stepping, Time,
+    VerticalDir, WorldView,
 };
 
 const NORTH: Action = Action::MoveCardinal(CardinalDir::North);
@@ -68,29 +68,15 @@ fn advance_to<P: Policy>(s: &mut Scenario<P>, t: Time) {
     assert_eq!(s.time(), t, "scenario ended before t = {t}");
 }
 
-fn low(ground: Position) -> DronePosition {
-    DronePosition {
-        ground,
-        altitude: Altitude::Low,
-    }
-}
-
-fn high(ground: Position) -> DronePosition {
-    DronePosition {
-        ground,
-        altitude: Altitude::High,
-    }
-}
-
 /// The step at which each action kind completes when commanded at t = 0: its duration.
 #[test]
 fn each_action_kind_completes_after_its_duration() {
     let cases = [
-        (EAST, 10, low((1, 0))),
-        (NORTH, 10, low((0, 1))),
-        (NE, 14, low((1, 1))),
-        (ASCEND, 10, high((0, 0))),
-        (Action::Hover, 1, low((0, 0))),
+        (EAST, 10, DronePosition::low((1, 0))),
+        (NORTH, 10, DronePosition::low((0, 1))),
+        (NE, 14, DronePosition::low((1, 1))),
+        (ASCEND, 10, DronePosition::high((0, 0))),
+        (Action::Hover, 1, DronePosition::low((0, 0))),
     ];
     for (action, duration, arrival) in cases {
         let mut s = scenario(THREE_BY_THREE, at(&[(0, &[(1, action)])]), one_drone());
@@ -98,7 +84,7 @@ fn each_action_kind_completes_after_its_duration() {
             advance_to(&mut s, duration - 1);
             assert_eq!(
                 status(&s, 1),
-                Some(DroneStatus::Acting(action, 1, low((0, 0)))),
+                Some(DroneStatus::Acting(action, 1, DronePosition::low((0, 0)))),
                 "{action} one step before completing"
             );
         }
@@ -118,9 +104,15 @@ fn a_move_commanded_at_t_allows_the_next_command_at_t_plus_duration() {
     let policy = at(&[(3, &[(1, EAST)]), (13, &[(1, NORTH)])]);
     let mut s = scenario(THREE_BY_THREE, policy, one_drone());
     advance_to(&mut s, 13);
-    assert_eq!(status(&s, 1), Some(DroneStatus::Unassigned(low((1, 0)))));
+    assert_eq!(
+        status(&s, 1),
+        Some(DroneStatus::Unassigned(DronePosition::low((1, 0))))
+    );
     advance_to(&mut s, 23);
-    assert_eq!(status(&s, 1), Some(DroneStatus::Unassigned(low((1, 1)))));
+    assert_eq!(
+        status(&s, 1),
+        Some(DroneStatus::Unassigned(DronePosition::low((1, 1))))
+    );
     let (outcome, _) = s.run();
     assert_eq!((outcome.decisions, outcome.rejected), (2, 0));
 }
@@ -131,7 +123,10 @@ fn an_acting_drone_is_at_its_origin_until_the_action_completes() {
     let mut s = scenario(THREE_BY_THREE, at(&[(0, &[(1, NE)])]), one_drone());
     for t in 1..14 {
         advance_to(&mut s, t);
-        assert_eq!(status(&s, 1).map(|st| st.position()), Some(low((0, 0))));
+        assert_eq!(
+            status(&s, 1).map(|st| st.position()),
+            Some(DronePosition::low((0, 0)))
+        );
         assert_eq!(
             s.world().info().get((1, 1)),
             Some(PatchInfo::Unseen),
@@ -146,9 +141,15 @@ fn a_move_out_of_bounds_is_rejected_and_the_drone_keeps_waiting() {
     let policy = at(&[(0, &[(1, WEST)]), (1, &[(1, EAST)])]);
     let mut s = scenario(THREE_BY_THREE, policy, one_drone());
     advance_to(&mut s, 1);
-    assert_eq!(status(&s, 1), Some(DroneStatus::Unassigned(low((0, 0)))));
+    assert_eq!(
+        status(&s, 1),
+        Some(DroneStatus::Unassigned(DronePosition::low((0, 0))))
+    );
     advance_to(&mut s, 11);
-    assert_eq!(status(&s, 1), Some(DroneStatus::Unassigned(low((1, 0)))));
+    assert_eq!(
+        status(&s, 1),
+        Some(DroneStatus::Unassigned(DronePosition::low((1, 0))))
+    );
     let (outcome, _) = s.run();
     assert_eq!((outcome.decisions, outcome.rejected), (1, 1));
 }
@@ -159,7 +160,10 @@ fn a_move_out_of_bounds_is_rejected_and_the_drone_keeps_waiting() {
 fn a_diagonal_move_past_two_out_of_bounds_cells_is_allowed() {
     let mut s = scenario("H\n H\n", at(&[(0, &[(1, NE)])]), one_drone());
     advance_to(&mut s, 14);
-    assert_eq!(status(&s, 1), Some(DroneStatus::Unassigned(low((1, 1)))));
+    assert_eq!(
+        status(&s, 1),
+        Some(DroneStatus::Unassigned(DronePosition::low((1, 1))))
+    );
     assert!(s.is_over() && s.world().is_complete());
 }
 
@@ -173,9 +177,15 @@ fn pointless_vertical_moves_are_rejected() {
     ]);
     let mut s = scenario(THREE_BY_THREE, policy, one_drone());
     advance_to(&mut s, 1);
-    assert_eq!(status(&s, 1), Some(DroneStatus::Unassigned(low((0, 0)))));
+    assert_eq!(
+        status(&s, 1),
+        Some(DroneStatus::Unassigned(DronePosition::low((0, 0))))
+    );
     advance_to(&mut s, 12);
-    assert_eq!(status(&s, 1), Some(DroneStatus::Unassigned(high((0, 0)))));
+    assert_eq!(
+        status(&s, 1),
+        Some(DroneStatus::Unassigned(DronePosition::high((0, 0))))
+    );
     let (outcome, _) = s.run();
     assert_eq!((outcome.decisions, outcome.rejected), (1, 2));
 }
@@ -188,10 +198,13 @@ fn a_command_to_a_busy_drone_is_rejected() {
     advance_to(&mut s, 6);
     assert_eq!(
         status(&s, 1),
-        Some(DroneStatus::Acting(EAST, 4, low((0, 0))))
+        Some(DroneStatus::Acting(EAST, 4, DronePosition::low((0, 0))))
     );
     advance_to(&mut s, 10);
-    assert_eq!(status(&s, 1), Some(DroneStatus::Unassigned(low((1, 0)))));
+    assert_eq!(
+        status(&s, 1),
+        Some(DroneStatus::Unassigned(DronePosition::low((1, 0))))
+    );
     let (outcome, _) = s.run();
     assert_eq!((outcome.decisions, outcome.rejected), (1, 1));
 }
@@ -221,7 +234,10 @@ fn a_command_to_a_failed_drone_is_rejected() {
     let mut s = scenario(THREE_BY_THREE, Probe(vec![]), config);
     s.run_to_end();
     assert_eq!(status(&s, 2), None);
-    assert_eq!(s.world().failed(), &[(Drone(2), low((0, 0)))]);
+    assert_eq!(
+        s.world().failed(),
+        &[(Drone(2), DronePosition::low((0, 0)))]
+    );
     let (outcome, probe) = s.finish();
     assert_eq!((outcome.decisions, outcome.rejected), (0, 1));
     assert_eq!(
@@ -253,7 +269,10 @@ fn the_first_command_to_a_drone_wins_and_duplicates_are_rejected() {
         one_drone(),
     );
     advance_to(&mut s, 10);
-    assert_eq!(status(&s, 1), Some(DroneStatus::Unassigned(low((1, 0)))));
+    assert_eq!(
+        status(&s, 1),
+        Some(DroneStatus::Unassigned(DronePosition::low((1, 0))))
+    );
     let (outcome, _) = s.run();
     assert_eq!((outcome.decisions, outcome.rejected), (1, 1));
 
@@ -263,7 +282,10 @@ fn the_first_command_to_a_drone_wins_and_duplicates_are_rejected() {
         one_drone(),
     );
     advance_to(&mut s, 1);
-    assert_eq!(status(&s, 1), Some(DroneStatus::Unassigned(low((0, 0)))));
+    assert_eq!(
+        status(&s, 1),
+        Some(DroneStatus::Unassigned(DronePosition::low((0, 0))))
+    );
     let (outcome, _) = s.run();
     assert_eq!((outcome.decisions, outcome.rejected), (0, 2));
 }
@@ -274,7 +296,10 @@ fn hover_takes_one_step() {
     let policy = at(&[(0, &[(1, Action::Hover)]), (1, &[(1, Action::Hover)])]);
     let mut s = scenario(THREE_BY_THREE, policy, one_drone());
     advance_to(&mut s, 1);
-    assert_eq!(status(&s, 1), Some(DroneStatus::Unassigned(low((0, 0)))));
+    assert_eq!(
+        status(&s, 1),
+        Some(DroneStatus::Unassigned(DronePosition::low((0, 0))))
+    );
     advance_to(&mut s, 2);
     let (outcome, _) = s.run();
     assert_eq!((outcome.decisions, outcome.rejected), (2, 0));
@@ -422,7 +447,10 @@ fn a_failed_drone_abandons_its_action_and_observes_nothing() {
     };
     let mut s = scenario("LLL\n", at(&[(0, &[(2, EAST)])]), config);
     s.run_to_end();
-    assert_eq!(s.world().failed(), &[(Drone(2), low((0, 0)))]);
+    assert_eq!(
+        s.world().failed(),
+        &[(Drone(2), DronePosition::low((0, 0)))]
+    );
     assert_eq!(s.world().info().get((1, 0)), Some(PatchInfo::Unseen));
 }
 

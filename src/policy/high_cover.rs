@@ -10,8 +10,6 @@
 
 use crate::world::{Altitude, DetailReq, DronePosition, Environment, Footprint, Patch, Position};
 
-use super::tour_follower::low;
-
 /// Which altitude the coverage runs at.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum CoverAltitude {
@@ -50,7 +48,7 @@ pub(crate) fn plan_targets(
     if altitude == CoverAltitude::Low {
         return split(footprint, start, k)
             .into_iter()
-            .map(|cells| cells.into_iter().map(low).collect())
+            .map(|cells| cells.into_iter().map(DronePosition::low).collect())
             .collect();
     }
     let coarse = SuperCells::new(footprint);
@@ -71,7 +69,7 @@ pub(crate) fn plan_targets(
                 .iter()
                 .rev()
                 .flat_map(|&s| coarse.cells(footprint, s))
-                .map(low);
+                .map(DronePosition::low);
             high.chain(back).collect()
         })
         .collect()

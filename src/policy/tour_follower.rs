@@ -72,14 +72,6 @@ impl From<DronePosition> for Ground {
     }
 }
 
-/// Low over `ground`.
-pub(crate) fn low(ground: Position) -> DronePosition {
-    DronePosition {
-        ground,
-        altitude: Altitude::Low,
-    }
-}
-
 /// Whether there is nothing left to see from `target`: its cell is FullyObserved (Low), or no
 /// cell of its 3×3 view is still Unseen (High).
 fn is_done(view: &WorldView<'_>, target: DronePosition) -> bool {

@@ -36,6 +36,24 @@ pub struct DronePosition {
     pub altitude: Altitude,
 }
 
+impl DronePosition {
+    /// At Low over `ground`.
+    pub fn low(ground: Position) -> DronePosition {
+        DronePosition {
+            ground,
+            altitude: Altitude::Low,
+        }
+    }
+
+    /// At High over `ground`.
+    pub fn high(ground: Position) -> DronePosition {
+        DronePosition {
+            ground,
+            altitude: Altitude::High,
+        }
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum CardinalDir {
     North,

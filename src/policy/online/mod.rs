@@ -58,8 +58,8 @@ mod territory;
 use std::collections::VecDeque;
 
 use crate::world::{
-    Action, Altitude, DetailReq, Drone, DronePosition, EnvironmentInfo, NextActions, PatchInfo,
-    Position, WorldView, find_drone,
+    Action, DetailReq, Drone, DronePosition, EnvironmentInfo, NextActions, PatchInfo, Position,
+    WorldView, find_drone,
 };
 
 use super::{PersistentPolicy, Policy};
@@ -346,7 +346,7 @@ impl Plan {
                     None
                 };
                 if let Some((_, i)) = near {
-                    return agent.close.get(i).map(|&c| low(c));
+                    return agent.close.get(i).map(|&c| DronePosition::low(c));
                 }
                 agent.rows.pop_front();
                 agent.current = Some((r, mode));
@@ -363,7 +363,7 @@ impl Plan {
                     agent.toured = true;
                     continue;
                 }
-                return Some(low(c));
+                return Some(DronePosition::low(c));
             }
             if agent.rows.is_empty() {
                 return None;
@@ -396,7 +396,7 @@ impl Plan {
                     // nearest cell not yet covered (whoever planned it skips it later).
                     // Measured on the nominal maps, this beats waiting (3 drones: 4224
                     // against 4337 mean coverage time; 8 drones: 1980 against 2149).
-                    low(nearest_uncovered(info, at.ground)?)
+                    DronePosition::low(nearest_uncovered(info, at.ground)?)
                 }
             };
             return match self.agents[k].motion.step(footprint, at, goal) {
@@ -420,26 +420,12 @@ fn piece_order(rows: &[Row], piece: std::ops::Range<usize>, start: Position) -> 
     order
 }
 
-fn low(ground: Position) -> DronePosition {
-    DronePosition {
-        ground,
-        altitude: Altitude::Low,
-    }
-}
-
-fn high(ground: Position) -> DronePosition {
-    DronePosition {
-        ground,
-        altitude: Altitude::High,
-    }
-}
-
 /// A High position that sees every Unseen cell of `row` ([`Row::sight`]).
 fn high_goal(row: &Row, at: DronePosition, info: &EnvironmentInfo) -> Option<DronePosition> {
     row.sight(info.footprint(), at.ground, |q| {
         info.get(q) == Some(PatchInfo::Unseen)
     })
-    .map(high)
+    .map(DronePosition::high)
 }
 
 /// The first cell of the shortest Low path from `at` through the cells of `row` not yet
@@ -470,7 +456,7 @@ fn low_goal(
         let last = left.len() - 1;
         left.swap(i, last);
     }
-    Some(low(best.1))
+    Some(DronePosition::low(best.1))
 }
 
 /// The length of the shortest path from `from` through every cell of `left` (reordered
