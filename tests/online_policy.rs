@@ -48,12 +48,23 @@ const SAMPLE: [&str; 10] = [
 ];
 
 fn run(env: &Arc<Environment>, config: &ScenarioConfig) -> Outcome {
+    run_policy(env, config, PolicySpec::named("online"))
+}
+
+fn run_policy(env: &Arc<Environment>, config: &ScenarioConfig, spec: PolicySpec) -> Outcome {
     let ctx = PolicyContext {
         drones: config.drones,
         seed: config.seed,
     };
-    let policy = build(&PolicySpec::named("online"), &ctx).unwrap();
+    let policy = build(&spec, &ctx).unwrap();
     Scenario::new(env.clone(), policy, config).unwrap().run().0
+}
+
+/// `online` with the hand-over to the spanning tree on dense maps turned off.
+fn lanes_only() -> PolicySpec {
+    let mut spec = PolicySpec::named("online");
+    spec.params.insert("dense_percent".into(), 101.into());
+    spec
 }
 
 fn config(drones: u32) -> ScenarioConfig {
@@ -168,7 +179,39 @@ fn online_three_drone_coverage_time_on_the_sample_is_unchanged() {
         .iter()
         .map(|name| run(&load(&nominal(name)), &config(3)).time)
         .sum();
-    assert_eq!(total, 38094);
+    assert_eq!(total, 37624);
+}
+
+/// On a dense map whose start is Close, `online` sweeps the `mstc` tree from the first step
+/// and the sample only confirms it: the same coverage times as `mstc`, where its lanes alone
+/// are slower.
+#[test]
+fn online_sweeps_a_dense_map_with_a_close_start_as_mstc_does() {
+    let env = load(&nominal("testMixed10.env"));
+    for drones in [1, 3, 8] {
+        let mstc = run_policy(&env, &config(drones), PolicySpec::named("mstc"));
+        assert_eq!(
+            run(&env, &config(drones)).time,
+            mstc.time,
+            "{drones} drones"
+        );
+    }
+    assert_eq!(run(&env, &config(3)).time, 4358);
+    assert_eq!(run_policy(&env, &config(3), lanes_only()).time, 4676);
+}
+
+/// A dense map whose start is Far begins with the lanes at High and turns to the tree once
+/// 30 cells are known; a sparse map whose start is Close begins with the tree and turns to
+/// the lanes once its first cells are plainly sparse.
+#[test]
+fn online_changes_course_when_the_first_cells_contradict_the_start() {
+    let dense = load(&nominal("testMixed33.env"));
+    assert_eq!(run(&dense, &config(3)).time, 3892);
+    assert_eq!(run_policy(&dense, &config(3), lanes_only()).time, 4338);
+    let sparse = load(&nominal("testMixed29.env"));
+    assert_eq!(run(&sparse, &config(3)).time, 2202);
+    let mstc = run_policy(&sparse, &config(3), PolicySpec::named("mstc"));
+    assert_eq!(mstc.time, 3300);
 }
 
 #[test]

@@ -45,9 +45,14 @@ impl MultiRobotSpanningTreeCoverage {
 
 impl TourPlan for MstcPlan {
     fn plan(&self, view: &WorldView<'_>) -> TourFollower {
-        let footprint = view.info.footprint();
-        let start = deployment_cell(view);
         let drones: Vec<Drone> = view.ensemble.iter().map(|&(d, _)| d).collect();
+        self.follower(view.info.footprint(), deployment_cell(view), drones)
+    }
+}
+
+impl MstcPlan {
+    /// The tours of `drones`, all deployed at `start`, ready to follow.
+    fn follower(&self, footprint: &Footprint, start: Position, drones: Vec<Drone>) -> TourFollower {
         let edges = RefCell::new(Vec::new());
         let split = |f: &Footprint, s: Position, k: usize| loop_segments(f, s, k, &edges);
         let shares = plan_targets(footprint, start, drones.len(), self.altitude, &split, false);
@@ -59,6 +64,20 @@ impl TourPlan for MstcPlan {
             CoverAltitude::High => follower,
         }
     }
+}
+
+/// The plain Low `mstc` sweep of `footprint` for `drones` deployed at `start`, idle drones
+/// taking over the far ends of the longest queues: what `online` turns to on a dense map.
+pub(crate) fn low_sweep(
+    footprint: &Footprint,
+    start: Position,
+    drones: Vec<Drone>,
+) -> TourFollower {
+    let plan = MstcPlan {
+        rebalance: true,
+        altitude: CoverAltitude::Low,
+    };
+    plan.follower(footprint, start, drones)
 }
 
 /// The STC loop from `start` cut into `k` balanced segments; the tree's edges go to `edges`.

@@ -158,6 +158,16 @@ const ENTRIES: &[PolicyEntry] = &[
                 default: "150",
                 doc: "estimated steps of work a busy drone must have left before an idle one takes a share of it",
             },
+            ParamDoc {
+                name: "dense_percent",
+                default: "65",
+                doc: "hand the whole map to one Low spanning-tree sweep (as mstc) when at least this percentage of the first cells known is Close; above 100 never",
+            },
+            ParamDoc {
+                name: "dense_sample",
+                default: "30",
+                doc: "cells the team must know before judging whether the map is dense",
+            },
         ],
         build: |p, _ctx| {
             let d = OnlineParams::default();
@@ -186,6 +196,16 @@ const ENTRIES: &[PolicyEntry] = &[
                 min_seen: min_seen as u32,
                 cell_cost: p.u64("cell_cost")?.unwrap_or(d.cell_cost).max(1),
                 steal_min: p.u64("steal_min")?.unwrap_or(d.steal_min),
+                dense_percent: small(
+                    "dense_percent",
+                    p.u64("dense_percent")?,
+                    d.dense_percent.into(),
+                )? as u32,
+                dense_sample: small(
+                    "dense_sample",
+                    p.u64("dense_sample")?,
+                    d.dense_sample.into(),
+                )? as u32,
             };
             Ok(Box::new(OnlinePolicy::new(params)))
         },

@@ -49,6 +49,7 @@
 //! sparse maps, octile distances).
 
 mod close_tour;
+mod dense;
 mod motion;
 mod order;
 mod rebalance;
@@ -62,7 +63,9 @@ use crate::world::{
     WorldView, find_drone,
 };
 
-use super::{PersistentPolicy, Policy};
+use super::mstc::low_sweep;
+use super::tour_follower::TourFollower;
+use super::{Annotation, PersistentPolicy, Policy};
 use crate::planning::{GroundDistance, octile};
 use close_tour::short_tour;
 use motion::Motion;
@@ -84,6 +87,11 @@ pub struct OnlineParams {
     /// Estimated work (steps) a drone's remaining piece needs before another takes half
     /// (`steal_min`).
     pub steal_min: u64,
+    /// Hand the map to one Low spanning-tree sweep when at least this percentage of the
+    /// first cells known is Close (`dense_percent`; above 100: never).
+    pub dense_percent: u32,
+    /// Cells the team must know before that judgement (`dense_sample`).
+    pub dense_sample: u32,
 }
 
 impl Default for OnlineParams {
@@ -94,6 +102,8 @@ impl Default for OnlineParams {
             min_seen: 6,
             cell_cost: 6,
             steal_min: 150,
+            dense_percent: 65,
+            dense_sample: 30,
         }
     }
 }
@@ -125,6 +135,8 @@ struct Agent {
 /// Everything planned for one scenario.
 #[derive(Clone, Debug)]
 struct Plan {
+    /// Where the drones were deployed.
+    start: Position,
     rows: Vec<Row>,
     agents: Vec<Agent>,
     /// Close and seen cells of every finished row, for windows that have too little.
@@ -138,11 +150,21 @@ struct Plan {
 pub struct OnlinePolicy {
     params: OnlineParams,
     plan: Option<Plan>,
+    /// The spanning-tree sweep at Low that covers a dense map instead of the lanes ([`dense`]).
+    tree: Option<TourFollower>,
+    /// Whether the map has been judged dense or not; until then a Close start sweeps the
+    /// tree and a Far one the lanes.
+    judged: bool,
 }
 
 impl OnlinePolicy {
     pub fn new(params: OnlineParams) -> OnlinePolicy {
-        OnlinePolicy { params, plan: None }
+        OnlinePolicy {
+            params,
+            plan: None,
+            tree: None,
+            judged: false,
+        }
     }
 
     fn strategy(&self) -> Strategy {
@@ -181,6 +203,7 @@ impl Plan {
             })
             .collect();
         let mut plan = Plan {
+            start,
             rows,
             agents,
             team: (0, 0),
@@ -488,7 +511,25 @@ impl Policy for OnlinePolicy {
     fn next_move(&mut self, view: &WorldView<'_>) -> NextActions {
         let strategy = self.strategy();
         let params = self.params;
+        let first = self.plan.is_none();
         let plan = self.plan.get_or_insert_with(|| Plan::new(view, &params));
+        if !self.judged {
+            let dense = dense::looks_dense(view.info, params.dense_sample, params.dense_percent);
+            self.judged = dense.is_some();
+            let close_start = first
+                && params.dense_percent <= 100
+                && matches!(view.info.get(plan.start),
+                    Some(PatchInfo::FullyObserved(p)) if p.detail() == DetailReq::Close);
+            if dense == Some(false) {
+                self.tree = None;
+            } else if self.tree.is_none() && (dense == Some(true) || close_start) {
+                let drones = view.ensemble.iter().map(|&(d, _)| d).collect();
+                self.tree = Some(low_sweep(view.info.footprint(), plan.start, drones));
+            }
+        }
+        if let Some(tree) = &mut self.tree {
+            return tree.next_move(view);
+        }
         plan.notice_failures(view);
         let mut actions = NextActions::new();
         for (drone, at) in view.waiting_drones() {
@@ -502,11 +543,20 @@ impl Policy for OnlinePolicy {
         }
         actions
     }
+
+    /// Once a dense map is handed over: the spanning tree and each drone's remaining tour.
+    fn annotations(&self) -> Vec<Annotation> {
+        self.tree
+            .as_ref()
+            .map_or_else(Vec::new, TourFollower::annotations)
+    }
 }
 
 impl PersistentPolicy for OnlinePolicy {
     /// The next scenario is a new map: plan it afresh from its first view.
     fn cleanup(&mut self, _next: &WorldView<'_>) {
         self.plan = None;
+        self.tree = None;
+        self.judged = false;
     }
 }

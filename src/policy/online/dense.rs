@@ -1,0 +1,89 @@
+//! Whether to hand the map over to one spanning-tree sweep at Low.
+//!
+//! Where nearly every cell is Close, scanning from High buys nothing: each cell needs its Low
+//! visit anyway. The lanes' Low sweep then covers a cell per move like any other, but on the
+//! ragged borders and thin arms of such maps its 3-cell rows leave pieces behind that cost
+//! long jumps, where one shared spanning-tree loop ([`mstc`](crate::policy::mstc)) does not:
+//! before this hand-over, `mstc` beat `online` on every one of the 29 dense nominal maps
+//! (3 drones: 4773 against 5170; 17.8 % of `online`'s moves on `testMixed75` covered nothing,
+//! 4.9 % of `mstc`'s).
+//!
+//! The judgement is made once, as soon as the team knows the detail of `sample` cells (those
+//! round the start): a map whose sample is at least `percent` Close is swept by the tree,
+//! any other stays with the lanes, which choose per region. A map dense round the start and
+//! sparse elsewhere is therefore swept Low throughout; the nominal maps are not like that
+//! (their generators are uniform over the map), and `dense_percent=101` turns the hand-over
+//! off.
+
+use crate::world::{DetailReq, EnvironmentInfo, PatchInfo};
+
+/// Deviations (in standard deviations of a sample of that size) from `percent` Close that
+/// settle the judgement before the whole sample is known.
+const DECISIVE: f64 = 2.5;
+
+/// Whether the map looks dense: `None` while the cells known so far leave it open, then
+/// whether at least `percent` of them are Close. It is settled once `sample` cells are known,
+/// or earlier when the known cells' Close count is [`DECISIVE`] standard deviations off
+/// `percent` (a sequential test: on a map with a fifth Close, about 7 cells settle it, and
+/// a Close start that was swept Low turns to the lanes sooner).
+pub(super) fn looks_dense(info: &EnvironmentInfo, sample: u32, percent: u32) -> Option<bool> {
+    if percent > 100 {
+        return Some(false);
+    }
+    let (mut close, mut known) = (0u64, 0u64);
+    for (_, patch) in info.cells() {
+        match patch {
+            PatchInfo::Unseen => continue,
+            PatchInfo::Classified(_) => close += 1,
+            PatchInfo::FullyObserved(p) => close += u64::from(p.detail() == DetailReq::Close),
+        }
+        known += 1;
+    }
+    let dense = 100 * close >= u64::from(percent) * known;
+    let share = f64::from(percent) / 100.0;
+    let spread = (known as f64 * share * (1.0 - share)).sqrt();
+    let off = (close as f64 - share * known as f64).abs();
+    let settled = known >= u64::from(sample).max(1) || (known > 0 && off >= DECISIVE * spread);
+    settled.then_some(dense)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::formats::env_file::parse;
+    use crate::world::DronePosition;
+
+    /// What the drones know after visiting the first `visited` cells of the map's only row
+    /// at Low.
+    fn known(row: &str, visited: i32) -> EnvironmentInfo {
+        let env = parse(row).unwrap();
+        let mut info = EnvironmentInfo::unseen(env.shared_footprint());
+        for x in 0..visited {
+            info.observe(&env, DronePosition::low((x, 0)));
+        }
+        info
+    }
+
+    #[test]
+    fn a_sparse_start_settles_the_judgement_early_and_a_dense_one_waits_for_the_sample() {
+        let sparse = "LLLLLLHLLLLHLLLLLHLLLLLLLLLLLLLLLLLLLL";
+        // 65 % of 3 cells is 1.95 Close, 2.5 standard deviations 2.07: no Close cell among 3
+        // is not yet decisive; among 4 it is (2.6 off, 2.38 needed).
+        assert_eq!(looks_dense(&known(sparse, 3), 30, 65), None);
+        assert_eq!(looks_dense(&known(sparse, 4), 30, 65), Some(false));
+        let dense = "HHHHLHHHHLHHHHHLHHHHHHLHHHHLHHHHHLHHHHHHHH";
+        assert_eq!(looks_dense(&known(dense, 29), 30, 65), None);
+        assert_eq!(looks_dense(&known(dense, 30), 30, 65), Some(true));
+        // Exactly at the threshold counts as dense: 13 Close of 20 is 65 %.
+        let even = "HHHHHHHHHHHHHLLLLLLL";
+        assert_eq!(looks_dense(&known(even, 20), 20, 65), Some(true));
+        assert_eq!(looks_dense(&known(even, 20), 20, 66), Some(false));
+    }
+
+    #[test]
+    fn above_one_hundred_percent_no_map_is_dense() {
+        assert_eq!(looks_dense(&known("HHHH", 0), 30, 101), Some(false));
+        assert_eq!(looks_dense(&known("HHHH", 4), 30, 100), Some(true));
+        assert_eq!(looks_dense(&known("HHHL", 4), 30, 100), Some(false));
+    }
+}
