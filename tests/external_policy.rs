@@ -152,6 +152,34 @@ fn a_program_that_sleeps_forever_times_out_and_is_killed() {
     );
 }
 
+/// Whether process `pid` still runs: it exists and is not a zombie waiting to be reaped
+/// (an orphan's reaper is the container's first process, which may never reap it).
+fn runs(pid: &str) -> bool {
+    std::fs::read_to_string(format!("/proc/{pid}/stat")).is_ok_and(|stat| {
+        stat.rsplit(')')
+            .next()
+            .is_some_and(|s| !s.trim_start().starts_with('Z'))
+    })
+}
+
+/// The worker lets go of the pipes, so that without the group kill this fails by its
+/// assertion rather than by `oprc`'s output never closing.
+#[test]
+fn a_timed_out_program_takes_the_processes_it_started_with_it() {
+    let p = Programs::new();
+    let pid_file = p.path("worker");
+    let forks = p.python(
+        "forks.py",
+        &format!(
+            "import subprocess, time\nworker = subprocess.Popen(['sleep', '1000'], stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)\nopen({:?}, 'w').write(str(worker.pid))\ntime.sleep(1000)\n",
+            pid_file.display().to_string()
+        ),
+    );
+    assert_run_fails(&forks, "did not answer within 3 s", QUICK);
+    let pid = std::fs::read_to_string(&pid_file).expect("the program wrote its worker's pid");
+    assert!(!runs(pid.trim()), "the worker {pid} outlived its scenario");
+}
+
 #[test]
 fn a_program_that_prints_garbage_ends_the_scenario() {
     let p = Programs::new();

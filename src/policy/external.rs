@@ -18,8 +18,11 @@
 //! [`super::Policy::error`] says why; the engine then stops the scenario with that error.
 //!
 //! Reading and writing happen on two helper threads so that a program that neither reads
-//! nor writes cannot block the simulator past the timeout. Grandchildren the program starts
-//! are its own business: only the program itself is killed.
+//! nor writes cannot block the simulator past the timeout. On Unix the program runs in a
+//! process group of its own, and the whole group is killed with it: a wrapper script's
+//! interpreter or a worker it forked would otherwise run on after a timeout, holding the
+//! pipes open and the reader thread with them. (A Ctrl-C at the terminal then reaches only
+//! `oprc`; the program sees its input close, as when a scenario ends.)
 
 use std::io::{BufRead, BufReader, Read, Write};
 use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};
@@ -86,11 +89,15 @@ struct Process {
 impl Process {
     fn start(argv: &[String]) -> Result<Process, String> {
         let (program, args) = argv.split_first().ok_or("the command is empty")?;
-        let mut child = Command::new(program)
+        let mut command = Command::new(program);
+        command
             .args(args)
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
-            .stderr(Stdio::inherit())
+            .stderr(Stdio::inherit());
+        #[cfg(unix)]
+        std::os::unix::process::CommandExt::process_group(&mut command, 0);
+        let mut child = command
             .spawn()
             .map_err(|e| format!("cannot start '{program}': {e}"))?;
         let (Some(stdin), Some(stdout)) = (child.stdin.take(), child.stdout.take()) else {
@@ -149,10 +156,26 @@ impl Drop for Process {
         // Closing the input first lets the writer thread end; killing an exited program is
         // harmless; waiting reaps it so that no zombie outlives the scenario.
         self.to_child = None;
+        kill_group(&self.child);
         let _ = self.child.kill();
         let _ = self.child.wait();
     }
 }
+
+/// Kills every process left in the program's process group (its id is the program's).
+#[cfg(unix)]
+fn kill_group(child: &Child) {
+    if let Ok(group) = libc::pid_t::try_from(child.id()) {
+        // SAFETY: kill(2) takes plain integers and touches no memory of ours. The group was
+        // made for this program and is not reused while the unreaped program holds its id.
+        unsafe {
+            libc::kill(-group, libc::SIGKILL);
+        }
+    }
+}
+
+#[cfg(not(unix))]
+fn kill_group(_child: &Child) {}
 
 fn write_lines(mut stdin: ChildStdin, lines: Receiver<String>) {
     for line in lines {
