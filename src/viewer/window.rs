@@ -373,8 +373,9 @@ pub fn run(state: ViewerState, title: &str) -> anyhow::Result<()> {
     let (w, h) = (state.layout.width, state.layout.height);
     let error: Rc<RefCell<Option<anyhow::Error>>> = Rc::new(RefCell::new(None));
     let failed = Rc::clone(&error);
+    let opening = std::time::Instant::now();
     macroquad::Window::from_config(conf(title, w, h, true), async move {
-        if let Err(e) = main_loop(state).await {
+        if let Err(e) = main_loop(state, opening).await {
             *failed.borrow_mut() = Some(e);
         }
     });
@@ -384,11 +385,13 @@ pub fn run(state: ViewerState, title: &str) -> anyhow::Result<()> {
     }
 }
 
-async fn main_loop(mut state: ViewerState) -> anyhow::Result<()> {
+/// `opening`: when the window was asked for, to report the time to the first frame.
+async fn main_loop(mut state: ViewerState, opening: std::time::Instant) -> anyhow::Result<()> {
     let drawer = GlDrawer::new()?;
     let mut last_mouse = Point::new(-1.0, -1.0);
     let timing = std::env::var_os("OPRC_FRAME_TIMES").is_some();
     let mut times: Vec<f64> = Vec::new();
+    let mut first_frame = true;
     loop {
         let clock = std::time::Instant::now();
         let (sw, sh) = (screen_width() as u32, screen_height() as u32);
@@ -434,6 +437,14 @@ async fn main_loop(mut state: ViewerState) -> anyhow::Result<()> {
             // The frame's own work; next_frame then waits for the swap.
             unsafe { macroquad::window::get_internal_gl() }.flush();
             times.push(clock.elapsed().as_secs_f64() * 1e3);
+            if first_frame {
+                first_frame = false;
+                eprintln!(
+                    "oprc: first frame drawn {:.0} ms after the window was asked for ({:.0} ms of it drawing)",
+                    opening.elapsed().as_secs_f64() * 1e3,
+                    times[0]
+                );
+            }
             if times.len() == 120 {
                 times.sort_by(f64::total_cmp);
                 eprintln!(
