@@ -87,20 +87,49 @@
 //!    y (`y / 8`, then `(y − 1) / 7` Ascends, never fewer than the components need; δ from
 //!    the second budget): a fraction can only lower the minimum, so it stays a bound, and
 //!    each term is convex in y, so a binary search finds the least. The busy time is at
-//!    least the larger of the two totals.
+//!    least the larger of the two totals, and than the third (step 7).
 //! 6. **Per drone.** The busiest drone is busy at least the total / N, and its busy time is
 //!    a sum of 10s and 14s: the next such sum at least total / N is a bound. So is the old
 //!    count: every action covers at most one Close cell or 8 Far ones, so one drone completes
 //!    at least `⌈(C + ⌈F / 8⌉) / N⌉` actions of 10 steps or more.
 //!
+//! 7. **Ascends priced by their block.** Steps 2 and 3 let every Ascend reveal 7 cells, but
+//!    an Ascend over q reveals only Far cells of 3×3(q), and on a map that is mostly Close
+//!    there are few. Let f(q) count the Far cells other than the start in 3×3(q) but q, and
+//!    cap(q) = min(7, f(q)) for q ≠ start, cap(start) = f(start). An Ascend over q ≠ start
+//!    reveals at most cap(q) cells: Far ones (seeing a Close cell from High only Classifies
+//!    it), of 3×3(q) but q (seen Low), and at most 7 of them (step 3: nothing after a
+//!    Descend over q, the cell m it came from Low seen after a Low move; a drone's first
+//!    Ascend without a Low move before is over the start). All Ascends over the start
+//!    together reveal at most f(start) = cap(start) cells. Price a Far cell c for Ascends at
+//!    α(c), the least `10 / cap(q)` over the q with c in 3×3(q), c ≠ q (c has a neighbour
+//!    q, whose f(q) ≥ 1 counts c). An Ascend over q ≠ start revealing a set S takes 10 steps
+//!    ≥ |S| · 10 / cap(q) ≥ Σ α over S. The Ascends over the start that reveal anything take
+//!    at least 10 steps together and reveal at most cap(start) cells, each priced at most
+//!    10 / cap(start): at least Σ α over them again. So the Ascends take at least Σ α over
+//!    the cells they reveal, and (step 4) at least `10 · A_min(X)`, A_min(X) =
+//!    `max(0, κ − N − k(X))`. The High moves take at least Σ π over theirs (step 2). With
+//!    ρ(c) = min(α(c), π(c)) (α alone where no High move reveals c), the Ascends and High
+//!    moves together take at least `max(10 · A_min(X), Σ ρ)` over the Far cells neither
+//!    covers Low — at most X are (step 1), so at least the F − X cheapest ρ are in the sum.
+//!    Hence a third total, `10 (C + X) + max(10 · A_min(X), Σ of the F − X cheapest ρ)`,
+//!    minimised over X in 0..=F with `A_min(X) ≤ C + X + N` (step 3's `A ≤ C + X + N`).
+//!    It drops the budgets and the diagonals, so it is the largest only where Far cells
+//!    are few and scattered: on the dense maps, where it prices a lone Far cell at a whole
+//!    action instead of a seventh of one.
+//!
 //! All prices are kept in sixtieths of a step (10 or 14 over 1 to 5 cells is whole then), the
 //! second total in 56ths of those (an eighth or a seventh of an Ascend, a sixth of a
-//! diagonal's 4 steps), so the bound is exact integer arithmetic, rounded up only at the end.
+//! diagonal's 4 steps), so the bound is exact integer arithmetic, rounded up only at the end;
+//! α is 10 steps over 1 to 8 cells, rounded down to a sixtieth (600 sixtieths / 7 is not whole),
+//! which only lowers the third total.
 //!
 //! The argument leaves out what a tour costs: flying High between Close cells over cells
 //! already seen, a Descend onto a Close cell far from the others followed by an Ascend that
 //! sees nothing new when the drone's neighbours were covered, Low moves over seen cells. So on
-//! sparse maps the good policies still take about twice the bound.
+//! sparse maps the good policies still take about twice the bound. (A budget that gives a
+//! Close cell with no Close neighbour no Ascend share was tried: it is sound, but X landings
+//! can carry such cells, two per landing, and on the nominal maps it moved no bound.)
 mod exact;
 mod separation;
 mod work;

@@ -28,6 +28,9 @@ pub(super) struct WorkInput {
     /// π(c) in sixtieths for every Far cell other than the start, ascending; `None` for a
     /// cell that no High move reveals, after the priced ones.
     pub prices: Vec<Option<u64>>,
+    /// ρ(c) = min(α(c), π(c)) in sixtieths (rounded down) for every Far cell other than the
+    /// start, ascending: the least any Ascend or High move can be charged for revealing it.
+    pub reveal_prices: Vec<u64>,
 }
 
 impl WorkInput {
@@ -38,12 +41,19 @@ impl WorkInput {
             .filter(|&(p, Patch(d))| p != start && d == DetailReq::Close)
             .count() as u64;
         let mut prices = high_move_prices(env, start);
+        let mut reveal_prices: Vec<u64> = prices
+            .iter()
+            .zip(ascend_prices(env, start))
+            .map(|(&high, ascend)| high.map_or(ascend, |h| h.min(ascend)))
+            .collect();
         prices.sort_unstable_by_key(|price| price.unwrap_or(u64::MAX));
+        reveal_prices.sort_unstable();
         WorkInput {
             close,
             components: separation.components as u64,
             tree_weights: separation.tree_weights,
             prices,
+            reveal_prices,
         }
     }
 }
@@ -99,6 +109,46 @@ fn high_move_prices(env: &Environment, start: Position) -> Vec<Option<u64>> {
         .iter()
         .filter(|&&p| is_far(p))
         .map(|&p| price[grid.index(p).expect("in bounds")])
+        .collect()
+}
+
+/// α(c) for every Far cell c other than the start (in footprint order, as
+/// [`high_move_prices`]): the least `10 / cap(q)` steps, in sixtieths rounded down, over the
+/// cells q whose block holds c (c ≠ q), where cap(q) is the number f(q) of Far cells other
+/// than the start in 3×3(q) but q, at most 7 unless q is the start (step 7 of the argument).
+fn ascend_prices(env: &Environment, start: Position) -> Vec<u64> {
+    let footprint = env.footprint();
+    let grid = footprint.grid();
+    let far_at = |p: Position| p != start && env.patch(p) == Some(Patch(DetailReq::Far));
+    let far: Vec<bool> = (0..grid.len()).map(|i| far_at(grid.position(i))).collect();
+    let ring = |(x, y): Position| {
+        NEIGHBOR_OFFSETS
+            .iter()
+            .filter_map(move |&(dx, dy)| grid.index((x + dx, y + dy)))
+    };
+    let mut price = vec![u64::MAX; grid.len()];
+    for &q in footprint.positions() {
+        let f = ring(q).filter(|&i| far[i]).count() as u64;
+        let cap = if q == start { f } else { f.min(7) };
+        if cap == 0 {
+            continue;
+        }
+        let per_cell = ACTION / cap;
+        for i in ring(q).filter(|&i| far[i]) {
+            price[i] = price[i].min(per_cell);
+        }
+    }
+    footprint
+        .positions()
+        .iter()
+        .filter_map(|&p| grid.index(p).filter(|&i| far[i]))
+        .map(|i| {
+            debug_assert!(
+                price[i] < u64::MAX,
+                "a Far cell is in its neighbours' blocks"
+            );
+            price[i]
+        })
         .collect()
 }
 
@@ -251,6 +301,26 @@ pub(super) fn least_busy_time_with_diagonals(input: &WorkInput, drones: u64) -> 
     best
 }
 
+/// The least total busy time, in sixtieths of a step, by step 7 of the argument: for every X,
+/// `10 (C + X) + max(10 · A_min(X), Σ ρ)` over the `F − X` cheapest ρ, X the Far cells
+/// covered Low (the dearest ones), A_min(X) the fewest Ascends the Close components allow,
+/// and no more than `C + X + drones` of them. `None` only if no X allows that.
+pub(super) fn least_busy_time_by_reveal_prices(input: &WorkInput, drones: u64) -> Option<u64> {
+    let drones = drones.max(1);
+    let mut reveal_cost = vec![0u64];
+    for &price in &input.reveal_prices {
+        reveal_cost.push(reveal_cost.last().expect("starts with 0") + price);
+    }
+    let far = input.reveal_prices.len() as u64;
+    fewest_ascends(input, drones)
+        .filter(|&(extra, min_ascends)| min_ascends <= input.close + extra + drones)
+        .map(|(extra, min_ascends)| {
+            ACTION * (input.close + extra)
+                + (ACTION * min_ascends).max(reveal_cost[(far - extra) as usize])
+        })
+        .min()
+}
+
 /// The work bound in whole steps: the busiest drone's share of the least busy time, made a
 /// sum of action durations, and never less than the action count gives.
 pub(super) fn work_bound(env: &Environment, start: Position, drones: u32) -> Time {
@@ -259,7 +329,9 @@ pub(super) fn work_bound(env: &Environment, start: Position, drones: u32) -> Tim
     let busy = least_busy_time(&input, drones).expect("Low moves can cover every Far cell");
     let with_diagonals =
         least_busy_time_with_diagonals(&input, drones).expect("Low moves can cover every Far cell");
-    let share = (RELAXED * busy)
+    let by_reveal_prices = least_busy_time_by_reveal_prices(&input, drones)
+        .expect("Low moves can cover every Far cell");
+    let share = (RELAXED * busy.max(by_reveal_prices))
         .max(with_diagonals)
         .div_ceil(RELAXED * UNIT * drones);
     let far = input.prices.len() as u64;
@@ -351,6 +423,128 @@ mod tests {
             }
         }
         best
+    }
+
+    /// The minimum by reveal prices by trying every X and every way to share the Far cells
+    /// among Low actions, Ascends and High moves (each cell its own α and π), with the Ascend
+    /// time `max(10 · A_min, Σ α)`: no sorting, no "the dearest go Low".
+    fn by_reveal_prices_by_trying_all(env: &Environment, drones: u64) -> Option<u64> {
+        let start = env.footprint().default_start();
+        let input = WorkInput::new(env, start);
+        let high = high_move_prices(env, start);
+        let ascend = ascend_prices(env, start);
+        let far = high.len();
+        let mut best: Option<u64> = None;
+        for extra in 0..=far as u64 + 1 {
+            let low = input.close + extra;
+            let k = (0..input.components as usize)
+                .take_while(|&k| input.tree_weights.iter().take(k).sum::<u64>() <= extra)
+                .last()
+                .unwrap_or(0) as u64;
+            let min_ascends = input.components.saturating_sub(k + drones);
+            if min_ascends > low + drones {
+                continue;
+            }
+            'shares: for share in 0..3usize.pow(far as u32) {
+                let (mut code, mut lows, mut by_ascends, mut by_high) = (share, 0, 0, 0);
+                for cell in 0..far {
+                    match code % 3 {
+                        0 => lows += 1,
+                        1 => by_ascends += ascend[cell],
+                        _ => match high[cell] {
+                            Some(price) => by_high += price,
+                            None => continue 'shares,
+                        },
+                    }
+                    code /= 3;
+                }
+                if lows > extra {
+                    continue;
+                }
+                let total = ACTION * low + (ACTION * min_ascends).max(by_ascends) + by_high;
+                best = Some(best.map_or(total, |b| b.min(total)));
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn ascend_prices_follow_the_far_cells_of_each_block() {
+        // Row y = 0 "LLL", y = 1 "LHL", y = 2 "LLL", start (0,0): the centre (1,1) sees the 7
+        // Far cells other than the start, 10/7 steps each (85 sixtieths, rounded down).
+        let env = parse("LLL\nLHL\nLLL").unwrap();
+        assert_eq!(ascend_prices(&env, (0, 0)), vec![85; 7]);
+        // A 1×3 strip started at its West end: (1,0) sees (2,0) alone (the start is not
+        // counted), and (2,0) sees (1,0) alone: 10 steps each.
+        let strip = parse("LLL").unwrap();
+        assert_eq!(ascend_prices(&strip, (0, 0)), vec![600, 600]);
+        // From the start of a 1×3 strip started in the middle both ends are in its block:
+        // 5 steps each, the Ascends over the start sharing their 10 steps.
+        assert_eq!(ascend_prices(&strip, (1, 0)), vec![300, 300]);
+    }
+
+    #[test]
+    fn the_reveal_price_minimum_equals_trying_every_share() {
+        let maps = [
+            "LLL\nLHL\nLLL",
+            "LLL\nLLL",
+            "HLH\nLLL\nHLH",
+            "H H\nLLL\nH H",
+            "HHHH\nHLLH\nHHHH",
+            "LLLLH\nHHHHL",
+            "H L H\nLLLLL",
+        ];
+        // And 60 random 3×4 maps with holes, Close with density 0 to 0.9 (a fixed LCG),
+        // kept to at most 8 Far cells so that the 3^F shares stay few.
+        let mut state = 777u64;
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 33) % 100
+        };
+        let random: Vec<String> = (0..60)
+            .map(|i| {
+                let density = i * 3 / 2;
+                (0..3)
+                    .map(|_| {
+                        (0..4)
+                            .map(|_| match next() {
+                                r if r < 10 => ' ',
+                                _ if next() < density => 'H',
+                                _ => 'L',
+                            })
+                            .collect::<String>()
+                    })
+                    .collect::<Vec<_>>()
+                    .join("\n")
+            })
+            .collect();
+        let mut checked = 0;
+        for text in maps
+            .iter()
+            .copied()
+            .chain(random.iter().map(String::as_str))
+        {
+            let Ok(env) = parse(text) else { continue };
+            let start = env.footprint().default_start();
+            if env.validate(start).is_err() {
+                continue;
+            }
+            let input = WorkInput::new(&env, start);
+            if input.reveal_prices.len() > 8 {
+                continue;
+            }
+            checked += 1;
+            for drones in 1..=3 {
+                assert_eq!(
+                    least_busy_time_by_reveal_prices(&input, drones),
+                    by_reveal_prices_by_trying_all(&env, drones),
+                    "{text:?} with {drones} drones"
+                );
+            }
+        }
+        assert!(checked >= 40, "only {checked} maps checked");
     }
 
     #[test]
