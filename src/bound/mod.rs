@@ -113,7 +113,10 @@
 //!    moves together take at least `max(10 · A_min(X), Σ ρ)` over the Far cells neither
 //!    covers Low — at most X are (step 1), so at least the F − X cheapest ρ are in the sum.
 //!    Hence a third total, `10 (C + X) + max(10 · A_min(X), Σ of the F − X cheapest ρ)`,
-//!    minimised over X in 0..=F with `A_min(X) ≤ C + X + N` (step 3's `A ≤ C + X + N`).
+//!    minimised over X in 0..=F with `A_min(X) ≤ C + X + N` (step 3's `A ≤ C + X + N`;
+//!    κ ≤ C makes X = F always allowed, and beyond F each further landing costs 10 steps
+//!    and pays for at most one join, every tree weight being at least 1, so it lowers
+//!    `10 · A_min` by at most 10: the total does not fall).
 //!    It drops the budgets and the diagonals, so it is the largest only where Far cells
 //!    are few and scattered: on the dense maps, where it prices a lone Far cell at a whole
 //!    action instead of a seventh of one.
