@@ -50,6 +50,7 @@
 
 mod close_tour;
 mod dense;
+mod isolated;
 mod motion;
 mod order;
 mod rebalance;
@@ -111,6 +112,10 @@ impl Default for OnlineParams {
 /// How near (in steps) a Close cell left by High rows must be for a drone turning to Low to
 /// cover it before its next row.
 const NEAR_CLOSE: u64 = 30;
+
+/// Below this percentage of Close cells among those the team has seen, a drone scanning
+/// High covers isolated Close clusters on the spot ([`isolated`]).
+const ISOLATED_PERCENT: u64 = 13;
 
 /// Estimated steps to cover a Close cell of a tour, travel included.
 const CLOSE_COST: u64 = 15;
@@ -370,6 +375,17 @@ impl Plan {
                 };
                 if let Some((_, i)) = near {
                     return agent.close.get(i).map(|&c| DronePosition::low(c));
+                }
+                // On a sparse map, a lone cluster the drone is passing is covered now: the
+                // tour's detour to it would cost more than the Descend and Ascend
+                // ([`isolated`]). Measured on the nominal maps (3 drones), the gate at
+                // 13 % Close keeps the scattered maps as they were (4253.6 -> 4253.0) where
+                // 16 % made them slower (4265.6) for a little more on the clustered ones.
+                if mode == Mode::High
+                    && team.0 * 100 < team.1 * ISOLATED_PERCENT
+                    && let Some(c) = isolated::isolated_cell(info, at.ground)
+                {
+                    return Some(DronePosition::low(c));
                 }
                 agent.rows.pop_front();
                 agent.current = Some((r, mode));
