@@ -6,17 +6,29 @@
 use crate::planning::octile;
 use crate::world::{EnvironmentInfo, PatchInfo, Position};
 
-/// Chebyshev distance from the drone within which a cluster's cells are looked for.
+/// Chebyshev distance from the drone within which a group's cells are looked for.
 const NEAR: i32 = 3;
 
-/// Chebyshev distance from a cluster within which no other Classified cell may lie.
+/// Chebyshev distance within which Classified cells join one group: every other Classified
+/// cell is further than this from the group.
 const ISOLATION: i32 = 4;
 
-/// The cell nearest `at` of an isolated cluster: 8-connected Classified cells, one of them
-/// at most [`NEAR`] from `at`, with no other Classified cell within [`ISOLATION`] of any of
-/// them; ties to the lower position. Unseen cells do not count against isolation: waiting
-/// until the cluster's surroundings are seen (the next lane) made the clustered nominal maps
-/// slower (3 drones 2430 -> 2497 mean coverage time), the drone being further away by then.
+/// The most cells a group covered on the spot may hold.
+const MAX_GROUP: usize = 14;
+
+/// The cell nearest `at` of an isolated group: Classified cells chained at most
+/// [`ISOLATION`] apart (so no other Classified cell lies within [`ISOLATION`] of any of
+/// them), one of them at most [`NEAR`] from `at`, at most [`MAX_GROUP`] of them; ties to the
+/// lower position. Each call looks afresh from where the drone is, so a drone that has
+/// covered part of a group and sees no more of it within [`NEAR`] leaves the rest to the tour.
+///
+/// Measured on the nominal maps (3 drones, mean coverage time; clustered maps in brackets):
+/// 8-connected clusters only, with no other Classified cell within 4, 3810.8 (2430.5);
+/// chained within 4, 3800.4 (2397.2); capped at 14 cells, 3796.2 (2384.5); at 6, 3801.3;
+/// looked for within 2 or 4 of the drone, 3799.1 and 3801.2. Waiting until the group's
+/// surroundings are seen (no Unseen cell next to it, the next lane's scan) made the clustered
+/// maps slower (2430.5 -> 2497.2 for the 8-connected clusters): the drone is further away by
+/// then.
 pub(super) fn isolated_cell(info: &EnvironmentInfo, at: Position) -> Option<Position> {
     let classified = |p: Position| matches!(info.get(p), Some(PatchInfo::Classified(_)));
     let mut done: Vec<Position> = Vec::new();
@@ -27,30 +39,26 @@ pub(super) fn isolated_cell(info: &EnvironmentInfo, at: Position) -> Option<Posi
             if !classified(c) || done.contains(&c) {
                 continue;
             }
-            let mut cluster = vec![c];
+            // The group of `c`, looked at no further than one cell past the cap.
+            let mut group = vec![c];
             let mut i = 0;
-            while let Some(&p) = cluster.get(i) {
+            while let Some(&p) = group.get(i) {
                 i += 1;
-                for (ex, ey) in around(1) {
+                for (ex, ey) in around(ISOLATION) {
                     let q = (p.0 + ex, p.1 + ey);
-                    if classified(q) && !cluster.contains(&q) {
-                        cluster.push(q);
+                    if group.len() <= MAX_GROUP && classified(q) && !group.contains(&q) {
+                        group.push(q);
                     }
                 }
             }
-            done.extend_from_slice(&cluster);
-            let alone = cluster.iter().all(|&p| {
-                around(ISOLATION).all(|(ex, ey)| {
-                    let q = (p.0 + ex, p.1 + ey);
-                    !classified(q) || cluster.contains(&q)
-                })
-            });
-            if alone {
-                for &p in &cluster {
-                    let d = (octile(at, p), p);
-                    if best.is_none_or(|b| d < b) {
-                        best = Some(d);
-                    }
+            done.extend_from_slice(&group);
+            if group.len() > MAX_GROUP {
+                continue;
+            }
+            for &p in &group {
+                let d = (octile(at, p), p);
+                if best.is_none_or(|b| d < b) {
+                    best = Some(d);
                 }
             }
         }
@@ -72,19 +80,14 @@ mod tests {
     use crate::world::DronePosition;
 
     #[test]
-    fn a_lone_cluster_is_covered_on_the_spot_and_a_crowded_one_is_not() {
-        // Seen from High over (2, 2) and (12, 2): a pair of Close cells alone, and one with
-        // another Close cell three cells away.
-        let text = "\
-LLLLLLLLLLLLLLLL
-LLLLLLLLLLLLLLLL
-LHHLLLLLLLLHLLHL
-LLLLLLLLLLLLLLLL
-LLLLLLLLLLLLLLLL
-";
-        let env = parse(text).unwrap();
+    fn a_lone_pair_is_covered_on_the_spot_and_a_chain_past_the_cap_is_not() {
+        // Seen from High along y = 2: a pair of Close cells, then, 9 cells further, a row of
+        // Close cells 3 apart, more than a group may hold.
+        let blank = "LLLLLLLLLLLLLLLLLLLLLLLLLLLLLLLLLLLLLLLLLLLLLLLLLLLLLLLL";
+        let row = "LHHLLLLLLLLHLLHLLHLLHLLHLLHLLHLLHLLHLLHLLHLLHLLHLLHLLHLL";
+        let env = parse(&[blank, blank, row, blank, blank].join("\n")).unwrap();
         let mut info = EnvironmentInfo::unseen(env.shared_footprint());
-        for x in 1..=14 {
+        for x in 1..=54 {
             info.observe(&env, DronePosition::high((x, 2)));
         }
         assert_eq!(isolated_cell(&info, (3, 2)), Some((2, 2)));
