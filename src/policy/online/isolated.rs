@@ -27,8 +27,8 @@ const MAX_GROUP: usize = 14;
 /// chained within 4, 3800.4 (2397.2); capped at 14 cells, 3796.2 (2384.5); at 6, 3801.3;
 /// looked for within 2 or 4 of the drone, 3799.1 and 3801.2. Waiting until the group's
 /// surroundings are seen (no Unseen cell next to it, the next lane's scan) made the clustered
-/// maps slower (2430.5 -> 2497.2 for the 8-connected clusters): the drone is further away by
-/// then.
+/// maps slower (2436.4 -> 2497.2, 8-connected clusters under an earlier gate): the drone is
+/// further away by then.
 pub(super) fn isolated_cell(info: &EnvironmentInfo, at: Position) -> Option<Position> {
     let classified = |p: Position| matches!(info.get(p), Some(PatchInfo::Classified(_)));
     let mut done: Vec<Position> = Vec::new();

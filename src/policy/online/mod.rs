@@ -15,6 +15,10 @@
 //!   those trips were most of the moves that covered nothing); it covers the rest at the end
 //!   with a short tour ([`close_tour`]: nearest neighbour, 2-opt and Or-opt over exact
 //!   ground distances, then a few double-bridge kicks).
+//! - On a sparse map (under 13 % of the cells the team has seen Close), a drone about to scan
+//!   its next row High first covers, on the spot, a small group of Close cells it is passing
+//!   that no other Classified cell lies near ([`isolated`]): the tour's detour to a lone
+//!   cluster costs more than the Descend and Ascend.
 //! - A drone that fails leaves its unfinished rows and Close cells to the live drone whose
 //!   work ends nearest. A drone that runs out of work takes, from the drone with the most
 //!   work left (the jumps between its rows counted), the tail of its rows or of its Close tour, whichever lets the two finish
@@ -30,23 +34,35 @@
 //!
 //! | drones | dropout 0 (seed 0) | dropout 0.0005 (seeds 0..8) |
 //! |---|---|---|
-//! | 1 | 10968, 1.80 | 10968, 1.80 (no failure can happen) |
-//! | 3 | 3942, 1.98 | 6979, 3.38 |
-//! | 8 | 1750, 2.14 | 1925, 2.32 |
+//! | 1 | 10643, 1.75 | 10643, 1.75 (no failure can happen) |
+//! | 3 | 3796, 1.91 | 6709, 3.25 |
+//! | 8 | 1697, 2.08 | 1878, 2.26 |
 //!
 //! Every run completes. With 3 drones the ratio is 2.38 on the 37 scattered sparse maps
-//! (Bernoulli, about 20 % Close; mean 4247), 2.07 on the 33 clustered ones (mean 2519) and 1.37
-//! on the 29 dense ones (mean 5170). On the 70 sparse maps the drones spend about 51 % of their
-//! time at High (4.5 steps per cell revealed; 6 % of all time in High moves that reveal
-//! nothing) and the rest on Close tours (about 23 steps per Close cell, of which 11 cover it);
-//! on the dense ones 90 % of the time goes to Low moves that cover a cell and 10 % to Low moves
-//! that cover nothing, half of those in the last quarter of the run. Those tours are near
-//! what tours can do: a Close cell's own share of its tour (what the tour saves without it) is
-//! 7 steps on average, 31 only for a cell with no other Close cell within 2; so covering cells
-//! on the way costs more than it saves: on the spot under the High path (Descend, Ascend) made
-//! the sparse maps slower (3577 -> 3805), and a Low pass back along each 3-wide lane costs 27.6
-//! steps per Close cell against 20.3 for one tour through them all (an offline model of the
-//! sparse maps, octile distances).
+//! (Bernoulli, about 20 % Close; mean 4255), 1.95 on the 33 clustered ones (under 16 % Close,
+//! a few small clusters far apart; mean 2385) and 1.27 on the 29 dense ones (mean 4817). On
+//! the 70 sparse maps the drones spend about 52 % of their time at High (4.5 steps per cell
+//! revealed; 7 % of all time in High moves that reveal nothing) and most of the rest covering
+//! Close cells at Low: 24 steps per Close cell on the scattered maps (11 of them the move that
+//! covers it), 27 on the clustered ones, Descend and Ascend included (30 before clusters were
+//! covered on the spot; on `testMixed44` 46.5 -> 31, 2070 -> 1776 steps); on the dense ones
+//! 96 % of the time goes to Low moves that cover a cell. The tours are near what tours can
+//! do: a Close cell's own share of its tour (what the tour saves without it) is 7 steps on
+//! average, 31 only for a cell with no other Close cell within 2; so covering cells on the way
+//! pays only for lone groups on sparse maps. Covering every Close cell on the spot under the
+//! High path (Descend, Ascend) made the sparse maps slower (3577 -> 3805); a Low pass back
+//! along each 3-wide lane costs 27.6 steps per Close cell against 20.3 for one tour through
+//! them all (an offline model of the sparse maps, octile distances). For the on-the-spot
+//! groups, measured (3 drones, mean coverage time, clustered maps in brackets; before them
+//! 3839.8 (2516.9)): gated at 13 % Close seen by the team, 3796.2 (2384.5) with the scattered
+//! maps as they were (4253.6 -> 4254.9); with groups chained within 2 (at most 12 cells),
+//! 3799.6 at 13 % against 3800.0 at 16 % and 3804.7 at 20 % (clustered 2375.0 and 2365.5,
+//! but the scattered maps slower, 4273.6 and 4294.8); with 8-connected clusters, gated by the
+//! drone's own density window instead of the team's, 3831.5 against 3810.8; finishing a group
+//! from Low with a reach of 4 or 5 instead of 3, 3797.4 and 3802.5. Parameters left as they
+//! were: `window` 32 gives 3796.3 with 3 drones, and 24 and 32 were slightly worse with 8
+//! before the groups were chained (1707.0 and 1706.7 against 1705.8); `steal_min` 100 gives
+//! 3795.5; `close_percent` 42 and 60 were worse.
 
 mod close_tour;
 mod dense;
@@ -376,11 +392,10 @@ impl Plan {
                 if let Some((_, i)) = near {
                     return agent.close.get(i).map(|&c| DronePosition::low(c));
                 }
-                // On a sparse map, a lone cluster the drone is passing is covered now: the
-                // tour's detour to it would cost more than the Descend and Ascend
-                // ([`isolated`]). Measured on the nominal maps (3 drones), the gate at
-                // 13 % Close keeps the scattered maps as they were (4253.6 -> 4253.0) where
-                // 16 % made them slower (4265.6) for a little more on the clustered ones.
+                // On a sparse map, a lone group of Close cells the drone is passing is
+                // covered now: the tour's detour to it would cost more than the Descend and
+                // Ascend ([`isolated`]). Gated by the team's density at 13 % Close, the
+                // scattered maps stay as they were (the figures are in the module docs).
                 if mode == Mode::High
                     && team.0 * 100 < team.1 * ISOLATED_PERCENT
                     && let Some(c) = isolated::isolated_cell(info, at.ground)
