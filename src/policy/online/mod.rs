@@ -55,7 +55,8 @@
 //! them all (an offline model of the sparse maps, octile distances). For the on-the-spot
 //! groups, measured (3 drones, mean coverage time, clustered maps in brackets; before them
 //! 3839.8 (2516.9)): gated at 13 % Close seen by the team, 3796.2 (2384.5) with the scattered
-//! maps as they were (4253.6 -> 4254.9); with groups chained within 2 (at most 12 cells),
+//! maps as they were (4253.6 -> 4254.9); at 11 %, 14 % and 15 %, 3805.6, 3796.2 and 3796.8
+//! (the scattered maps 4258.8, 4262.4 and 4265.1); with groups chained within 2 (at most 12 cells),
 //! 3799.6 at 13 % against 3800.0 at 16 % and 3804.7 at 20 % (clustered 2375.0 and 2365.5,
 //! but the scattered maps slower, 4273.6 and 4294.8); with 8-connected clusters, gated by the
 //! drone's own density window instead of the team's, 3831.5 against 3810.8; finishing a group
