@@ -214,6 +214,17 @@ fn online_changes_course_when_the_first_cells_contradict_the_start() {
     assert_eq!(mstc.time, 3300);
 }
 
+/// On a clustered map (testMixed44: 59 Close cells of 892 in small groups far apart),
+/// covering lone groups on the spot saves most of the tour's travel.
+#[test]
+fn online_covers_lone_close_groups_on_the_spot_unless_told_not_to() {
+    let env = load(&nominal("testMixed44.env"));
+    assert_eq!(run(&env, &config(3)).time, 1776);
+    let mut never = PolicySpec::named("online");
+    never.params.insert("isolated_percent".into(), 0.into());
+    assert_eq!(run_policy(&env, &config(3), never).time, 2070);
+}
+
 #[test]
 fn online_plans_afresh_after_cleanup_for_the_next_map() {
     use oprc::world::WorldState;

@@ -168,6 +168,11 @@ const ENTRIES: &[PolicyEntry] = &[
                 default: "30",
                 doc: "cells the team must know before judging whether the map is dense",
             },
+            ParamDoc {
+                name: "isolated_percent",
+                default: "13",
+                doc: "while under this percentage of the cells seen is Close, a High drone covers a small lone group of Close cells it passes on the spot; 0 never",
+            },
         ],
         build: |p, _ctx| {
             let d = OnlineParams::default();
@@ -205,6 +210,11 @@ const ENTRIES: &[PolicyEntry] = &[
                     "dense_sample",
                     p.u64("dense_sample")?,
                     d.dense_sample.into(),
+                )? as u32,
+                isolated_percent: small(
+                    "isolated_percent",
+                    p.u64("isolated_percent")?,
+                    d.isolated_percent.into(),
                 )? as u32,
             };
             Ok(Box::new(OnlinePolicy::new(params)))

@@ -110,6 +110,9 @@ pub struct OnlineParams {
     pub dense_percent: u32,
     /// Cells the team must know before that judgement (`dense_sample`).
     pub dense_sample: u32,
+    /// Cover isolated Close clusters on the spot while the team has seen fewer than this
+    /// percentage Close (`isolated_percent`; 0: never).
+    pub isolated_percent: u32,
 }
 
 impl Default for OnlineParams {
@@ -122,6 +125,7 @@ impl Default for OnlineParams {
             steal_min: 150,
             dense_percent: 65,
             dense_sample: 30,
+            isolated_percent: 13,
         }
     }
 }
@@ -129,10 +133,6 @@ impl Default for OnlineParams {
 /// How near (in steps) a Close cell left by High rows must be for a drone turning to Low to
 /// cover it before its next row.
 const NEAR_CLOSE: u64 = 30;
-
-/// Below this percentage of Close cells among those the team has seen, a drone scanning
-/// High covers isolated Close clusters on the spot ([`isolated`]).
-const ISOLATED_PERCENT: u64 = 13;
 
 /// Estimated steps to cover a Close cell of a tour, travel included.
 const CLOSE_COST: u64 = 15;
@@ -193,6 +193,7 @@ impl OnlinePolicy {
         Strategy {
             close_density: f64::from(self.params.close_percent) / 100.0,
             min_seen: self.params.min_seen,
+            isolated_percent: self.params.isolated_percent,
         }
     }
 }
@@ -395,10 +396,10 @@ impl Plan {
                 }
                 // On a sparse map, a lone group of Close cells the drone is passing is
                 // covered now: the tour's detour to it would cost more than the Descend and
-                // Ascend ([`isolated`]). Gated by the team's density at 13 % Close, the
+                // Ascend ([`isolated`]). Gated by the team's density (13 % Close by default), the
                 // scattered maps stay as they were (the figures are in the module docs).
                 if mode == Mode::High
-                    && team.0 * 100 < team.1 * ISOLATED_PERCENT
+                    && team.0 * 100 < team.1 * u64::from(strategy.isolated_percent)
                     && let Some(c) = isolated::isolated_cell(info, at.ground)
                 {
                     return Some(DronePosition::low(c));

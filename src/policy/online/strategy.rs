@@ -60,6 +60,9 @@ pub(super) struct Strategy {
     pub close_density: f64,
     /// Fewer cells than this in the window: fall back on the density seen by all drones.
     pub min_seen: u32,
+    /// Below this percentage of Close cells among those the team has seen, a drone scanning
+    /// High covers isolated Close clusters on the spot ([`super::isolated`]).
+    pub isolated_percent: u32,
 }
 
 impl Strategy {
@@ -91,6 +94,7 @@ mod tests {
         let strategy = Strategy {
             close_density: 0.5,
             min_seen: 6,
+            isolated_percent: 13,
         };
         let mut window = DensityWindow::new(2);
         assert_eq!(strategy.choose(&window, (0, 0), Mode::High), Mode::High);
