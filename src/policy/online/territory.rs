@@ -37,7 +37,7 @@ pub(super) struct Row {
 /// The flight from row `a` to row `b` beyond the one 10-step move between neighbouring
 /// rows, which a row's cell cost already counts: 0 for neighbours.
 pub(super) fn jump(a: &Row, b: &Row) -> u64 {
-    octile(a.anchor(), b.anchor()).saturating_sub(10)
+    octile(a.anchor(), b.anchor()).saturating_sub(octile((0, 0), a.along))
 }
 
 impl Row {
@@ -109,14 +109,28 @@ pub(super) fn territories(
         team_high_walk(footprint, &pieces, start)
     };
     let mut best: Option<(u64, Vec<Row>, Vec<usize>)> = None;
-    for transposed in [false, true] {
-        for phase in 0..3 {
-            let rows = chain_segments(lanes(footprint, transposed, phase), start);
-            let ends = balanced_cuts(&rows, start, drones, cell_cost);
-            let c = finish(&rows, &ends);
-            if best.as_ref().is_none_or(|(b, _, _)| c < *b) {
-                best = Some((c, rows, ends));
+    let which = std::env::var("OPRC_LAYOUTS").unwrap_or_default();
+    let mut layouts: Vec<Vec<Row>> = Vec::new();
+    if which != "diagonal" {
+        for transposed in [false, true] {
+            for phase in 0..3 {
+                layouts.push(lanes(footprint, transposed, phase));
             }
+        }
+    }
+    if which != "cardinal" {
+        for flipped in [false, true] {
+            for phase in 0..5 {
+                layouts.push(diagonal_lanes(footprint, flipped, phase));
+            }
+        }
+    }
+    for layout in layouts {
+        let rows = chain_segments(layout, start);
+        let ends = balanced_cuts(&rows, start, drones, cell_cost);
+        let c = finish(&rows, &ends);
+        if best.as_ref().is_none_or(|(b, _, _)| c < *b) {
+            best = Some((c, rows, ends));
         }
     }
     best.map(|(_, rows, ends)| (rows, ends))
@@ -347,6 +361,58 @@ fn lanes(footprint: &Footprint, transposed: bool, phase: i32) -> Vec<Row> {
                     cells,
                     centre: at(left + 1, l),
                     along: if transposed { (1, 0) } else { (0, 1) },
+                });
+            }
+        }
+    }
+    rows
+}
+
+/// The rows of diagonal lanes: tracks of High positions along (1, 1) (`flipped`: along
+/// (1, −1)), five diagonals apart so the 3×3 views from one track cover a band of five
+/// diagonals and the bands tile the plane. A row is the five cells a High drone newly sees
+/// stepping onto a track position from the one before it: an L around that position, one
+/// cell on each diagonal of the band. The first track's band starts `phase` diagonals
+/// before the footprint's corner.
+fn diagonal_lanes(footprint: &Footprint, flipped: bool, phase: i32) -> Vec<Row> {
+    let grid = footprint.grid();
+    let (x0, y0) = grid.origin();
+    let (x1, y1) = (x0 + grid.width() - 1, y0 + grid.height() - 1);
+    // Work in coordinates where the lanes run along (1, 1): y mirrored when flipped.
+    let sy = if flipped { -1 } else { 1 };
+    let (v0, v1) = if flipped { (-y1, -y0) } else { (y0, y1) };
+    let real = |(x, v): (i32, i32)| (x, sy * v);
+    // Track k holds the positions (t + k, t); its band is the diagonals x − v in k−2..=k+2.
+    let (u0, u1) = (x0 - v1, x1 - v0);
+    let tracks = (u1 - u0 + 1 + phase + 4) / 5;
+    let mut rows = Vec::new();
+    for track in 0..tracks {
+        let k = u0 - phase + 2 + 5 * track;
+        // Rows whose L can reach the grid: cells x in t+k−1..=t+k+1, v in t−1..=t+1.
+        let (lo, hi) = ((x0 - k - 1).max(v0 - 1), (x1 - k + 1).min(v1 + 1));
+        let ts: Box<dyn Iterator<Item = i32>> = if track % 2 == 0 {
+            Box::new(lo..=hi)
+        } else {
+            Box::new((lo..=hi).rev())
+        };
+        for t in ts {
+            let (cx, cv) = (t + k, t);
+            let cells: Vec<Position> = [
+                (cx - 1, cv + 1),
+                (cx, cv + 1),
+                (cx + 1, cv + 1),
+                (cx + 1, cv),
+                (cx + 1, cv - 1),
+            ]
+            .into_iter()
+            .map(real)
+            .filter(|&p| footprint.contains(p))
+            .collect();
+            if !cells.is_empty() {
+                rows.push(Row {
+                    cells,
+                    centre: real((cx, cv)),
+                    along: (1, sy),
                 });
             }
         }
