@@ -57,8 +57,10 @@ impl Row {
     ) -> Option<Position> {
         let first = *self.cells.iter().find(|&&c| unseen(c))?;
         let (c, s) = (self.centre, self.along);
+        let around = (-1..=1).flat_map(|dx| (-1..=1).map(move |dy| (first.0 + dx, first.1 + dy)));
         [c, (c.0 - s.0, c.1 - s.1), (c.0 + s.0, c.1 + s.1)]
             .into_iter()
+            .chain(around)
             .filter(|&p| {
                 footprint.contains(p)
                     && self
