@@ -179,7 +179,7 @@ fn online_three_drone_coverage_time_on_the_sample_is_unchanged() {
         .iter()
         .map(|name| run(&load(&nominal(name)), &config(3)).time)
         .sum();
-    assert_eq!(total, 37624);
+    assert_eq!(total, 36200);
 }
 
 /// On a dense map whose start is Close, `online` sweeps the `mstc` tree from the first step
@@ -197,7 +197,7 @@ fn online_sweeps_a_dense_map_with_a_close_start_as_mstc_does() {
         );
     }
     assert_eq!(run(&env, &config(3)).time, 4358);
-    assert_eq!(run_policy(&env, &config(3), lanes_only()).time, 4676);
+    assert_eq!(run_policy(&env, &config(3), lanes_only()).time, 5556);
 }
 
 /// A dense map whose start is Far begins with the lanes at High and turns to the tree once
@@ -206,10 +206,10 @@ fn online_sweeps_a_dense_map_with_a_close_start_as_mstc_does() {
 #[test]
 fn online_changes_course_when_the_first_cells_contradict_the_start() {
     let dense = load(&nominal("testMixed33.env"));
-    assert_eq!(run(&dense, &config(3)).time, 3892);
-    assert_eq!(run_policy(&dense, &config(3), lanes_only()).time, 4338);
+    assert_eq!(run(&dense, &config(3)).time, 4008);
+    assert_eq!(run_policy(&dense, &config(3), lanes_only()).time, 4946);
     let sparse = load(&nominal("testMixed29.env"));
-    assert_eq!(run(&sparse, &config(3)).time, 2202);
+    assert_eq!(run(&sparse, &config(3)).time, 2236);
     let mstc = run_policy(&sparse, &config(3), PolicySpec::named("mstc"));
     assert_eq!(mstc.time, 3300);
 }
