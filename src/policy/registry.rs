@@ -141,7 +141,7 @@ const ENTRIES: &[PolicyEntry] = &[
             ParamDoc {
                 name: "window",
                 default: "16",
-                doc: "rows (of 3 cells) in each drone's density window",
+                doc: "rows (of up to 5 cells) in each drone's density window",
             },
             ParamDoc {
                 name: "min_seen",

@@ -1,7 +1,9 @@
 //! The `online` policy: covers by territories and re-plans from what the drones learn.
 //!
-//! - The footprint is cut into 3-wide lanes walked boustrophedon-wise and chained across
-//!   gaps, their layout chosen by simulating the team's High walk ([`territory`]); each drone
+//! - The footprint is cut into lanes walked boustrophedon-wise and chained across gaps:
+//!   diagonal ones (a diagonal High step sees five new cells) unless cardinal 3-wide ones
+//!   are clearly sooner, the layout chosen by simulating the team's High walk
+//!   ([`territory`]); each drone
 //!   gets a contiguous piece of that walk, balanced by estimated work including the travel
 //!   from the shared start and half of each jump inside the piece, and walks it from
 //!   whichever end is nearer the start.
@@ -30,17 +32,20 @@
 //!
 //! | drones | dropout 0 (seed 0) | dropout 0.0005 (seeds 0..8) |
 //! |---|---|---|
-//! | 1 | 10968, 1.80 | 10968, 1.80 (no failure can happen) |
-//! | 3 | 3942, 1.98 | 6979, 3.38 |
-//! | 8 | 1750, 2.14 | 1925, 2.32 |
+//! | 1 | 10426, 1.71 | 10426, 1.71 (no failure can happen) |
+//! | 3 | 3765, 1.91 | 6614, 3.21 |
+//! | 8 | 1701, 2.08 | 1877, 2.26 |
 //!
-//! Every run completes. With 3 drones the ratio is 2.38 on the 37 scattered sparse maps
-//! (Bernoulli, about 20 % Close; mean 4247), 2.07 on the 33 clustered ones (mean 2519) and 1.37
-//! on the 29 dense ones (mean 5170). On the 70 sparse maps the drones spend about 51 % of their
-//! time at High (4.5 steps per cell revealed; 6 % of all time in High moves that reveal
-//! nothing) and the rest on Close tours (about 23 steps per Close cell, of which 11 cover it);
-//! on the dense ones 90 % of the time goes to Low moves that cover a cell and 10 % to Low moves
-//! that cover nothing, half of those in the last quarter of the run. Those tours are near
+//! Every run completes. With 3 drones the ratio is 2.32 on the 37 scattered sparse maps
+//! (Bernoulli, about 20 % Close; mean 4137), 2.00 on the 33 clustered ones (mean 2422) and 1.27
+//! on the 29 dense ones (mean 4819). On the 70 sparse maps the drones spend about 51 % of their
+//! time at High (4.2 steps per cell revealed along diagonal lanes, 2.8 at best; 7 % of all
+//! time in High moves that reveal nothing) and the rest Low, mostly on Close tours (about 22
+//! steps per cell covered Low, of which 11 cover it); on the dense ones, swept by the tree,
+//! 96 % of the time goes to Low moves that cover a cell and 3 % to Low moves that cover
+//! nothing. (Before the tree, on the dense ones 90 % went to Low moves that covered a cell
+//! and 10 % to Low moves that covered nothing, half of those in the last quarter of the
+//! run.) Those tours are near
 //! what tours can do: a Close cell's own share of its tour (what the tour saves without it) is
 //! 7 steps on average, 31 only for a cell with no other Close cell within 2; so covering cells
 //! on the way costs more than it saves: on the spot under the High path (Descend, Ascend) made
@@ -453,7 +458,7 @@ fn high_goal(row: &Row, at: DronePosition, info: &EnvironmentInfo) -> Option<Dro
 
 /// The first cell of the shortest Low path from `at` through the cells of `row` not yet
 /// covered, counting the step from its last cell to `next` (the next row's anchor). A row
-/// has at most three cells, so every order is tried. Nearest-cell-first would start a row
+/// has at most five cells, so every order is tried (120 at most). Nearest-cell-first would start a row
 /// in its middle and cross it again, and would pick a lane's last row's exit side blindly
 /// (3 drones on the nominal maps: dense 5356 -> 5334, sparse unchanged).
 fn low_goal(

@@ -1,7 +1,7 @@
 //! Per region, whether to scan High first or sweep Low, from the Close density seen so far.
 //!
 //! Back of the envelope: walking a 3-wide lane at High reveals 3 cells per 10-step move
-//! (≈ 3.3 steps a cell), but every Close cell then still needs a Low visit (≥ 10 steps, more
+//! (≈ 3.3 steps a cell; a diagonal lane 5 per 14-step move, 2.8), but every Close cell then still needs a Low visit (≥ 10 steps, more
 //! with the travel between them); sweeping Low covers a cell per 10 steps whatever it is. So
 //! High first pays while the Close density stays below roughly one half.
 

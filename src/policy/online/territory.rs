@@ -1,23 +1,36 @@
-//! Territories: the footprint cut into 3-wide lanes walked boustrophedon-wise, and that walk
-//! cut into contiguous pieces of balanced estimated work, one per drone
+//! Territories: the footprint cut into lanes walked boustrophedon-wise, and that walk cut
+//! into contiguous pieces of balanced estimated work, one per drone
 //! (<https://en.wikipedia.org/wiki/Boustrophedon_cell_decomposition>).
 //!
-//! The lanes' segments are chained greedily by nearest end, then shortened by 2-opt (a
-//! stretch walked backwards) and Or-opt (a segment moved inside another, where a ragged
-//! border's nubs cost a short detour instead of a jump). The lane orientation and offset are
-//! chosen by simulating the team's High walk ([`team_high_walk`]), which counts what the
-//! jumps between row anchors do not: short rows, rows already seen on the way, travel.
+//! Lanes run diagonally on most maps: a High drone stepping diagonally (14 steps) sees five
+//! new cells, 2.8 steps a cell, against three per 10-step cardinal move, 3.33 a cell; a
+//! diagonal row is the L of cells such a step newly sees ([`diagonal_lanes`]). The lanes'
+//! segments are chained greedily by nearest end, then shortened by 2-opt (a stretch walked
+//! backwards) and Or-opt (a segment moved inside another, where a ragged border's nubs cost
+//! a short detour instead of a jump). The lane orientation and offset are chosen by
+//! simulating the team's High walk ([`team_high_walk`]), which counts what the jumps between
+//! row anchors do not: short rows, rows already seen on the way, travel.
 //! Measured on the 99 valid nominal maps with 3 drones (mean coverage time): 4082 before,
 //! 4064 with 2-opt, 4051 choosing lanes by the soonest piece finish, 4046 with Or-opt of
 //! short segments, 4028 with the team walk, 4024 with Or-opt of every segment (then 4007
 //! with drones travelling Low to their first High row, in `motion`; later 3958 -> 3944,
-//! 8 drones 1783 -> 1751, counting half of each jump inside a piece when balancing). Tried and
-//! left out: diagonal lanes (five new cells per 14-step move; sparse maps 3512 -> 3459 but
-//! dense ones 5344 -> 5759, since a Low sweep of a diagonal row needs a diagonal move per
-//! five cells), chains closed back to the start (4035), cut variants chosen by the team walk
-//! (4059), pieces walked from whichever end the team walk prefers (3 drones 4029, 8 drones
-//! 1856 -> 1843 at four times the planning time), and a motion that takes, among shortest
-//! hops, the one revealing most (neutral).
+//! 8 drones 1783 -> 1751, counting half of each jump inside a piece when balancing).
+//! Diagonal lanes, once dense maps went to the spanning-tree sweep (`dense`): 3 drones
+//! 3840 -> 3771 offered to the team walk beside the cardinal ones, 3765 with the
+//! [`CARDINAL_MARGIN`] and a [`Row::sight`] that handles rows clipped by the border (1 drone
+//! 10735 -> 10426, 8 drones 1720 -> 1701; 3 drones with dropout 0.0005 6794 -> 6614). By map
+//! class (3 drones): Bernoulli sparse 4254 -> 4137, clustered 2517 -> 2422, dense
+//! 4817 -> 4819. Diagonal lanes alone, without the choice: 3765, 10426, 1701 (the same);
+//! cardinal lanes alone with the new sight: 3835. A dense map's lanes are worse diagonal
+//! (a Low sweep of an L needs four moves and a diagonal one per five cells: testMixed10 with
+//! the tree turned off, 3 drones, 4676 -> 5556), which is why the earlier attempt, before
+//! the tree, was dropped (sparse maps 3512 -> 3459, dense 5344 -> 5759).
+//! Tried and left out: chains closed back to the start (4035), cut variants chosen by the
+//! team walk (4059), pieces walked from whichever end the team walk prefers (3 drones 4029,
+//! 8 drones 1856 -> 1843 at four times the planning time), a motion that takes, among
+//! shortest hops, the one revealing most (neutral), and with diagonal lanes: `RUN_GAP` 38
+//! (a diagonal lane's turn; 3 drones 3771, 8 drones 1703), `cell_cost` 5 or 7 (3773, 3781),
+//! `window` 10 or 24 (3772, 3765), `close_percent` 40 or 60 (3778, 3763).
 
 use crate::world::{Footprint, Position};
 
