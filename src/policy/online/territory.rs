@@ -171,23 +171,25 @@ fn team_high_walk(footprint: &Footprint, pieces: &[Vec<&Row>], start: Position) 
     // Per drone: where it is, its clock, its next row.
     let mut drones: Vec<(Position, u64, usize)> = vec![(start, 0, 0); pieces.len()];
     loop {
-        // The earliest drone with a row left to see, and where it goes for it.
-        let mut next: Option<(u64, usize, Position)> = None;
-        for (k, drone) in drones.iter_mut().enumerate() {
-            let (at, clock, row) = drone;
-            while let Some(r) = pieces[k].get(*row) {
-                match r.sight(footprint, *at, |q| unseen(&seen, q)) {
-                    Some(goal) => {
-                        if next.is_none_or(|(c, ..)| *clock < c) {
-                            next = Some((*clock, k, goal));
-                        }
-                        break;
-                    }
-                    None => *row += 1,
+        // The earliest drone with a row left to see (ties to the lower), and where it goes
+        // for it. Only that drone's goal is needed: finding it alone, rather than every
+        // drone's, keeps the walk cheap with many drones and layouts.
+        let mut next: Option<(usize, Position)> = None;
+        while let Some(k) = (0..drones.len())
+            .filter(|&k| drones[k].2 < pieces[k].len())
+            .min_by_key(|&k| drones[k].1)
+        {
+            let (at, _, row) = &mut drones[k];
+            let goal = pieces[k][*row].sight(footprint, *at, |q| unseen(&seen, q));
+            match goal {
+                Some(goal) => {
+                    next = Some((k, goal));
+                    break;
                 }
+                None => *row += 1,
             }
         }
-        let Some((_, k, goal)) = next else {
+        let Some((k, goal)) = next else {
             break;
         };
         let (at, clock, _) = &mut drones[k];
