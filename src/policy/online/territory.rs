@@ -16,9 +16,11 @@
 //! with drones travelling Low to their first High row, in `motion`; later 3958 -> 3944,
 //! 8 drones 1783 -> 1751, counting half of each jump inside a piece when balancing).
 //! Diagonal lanes, once dense maps went to the spanning-tree sweep (`dense`): 3 drones
-//! 3840 -> 3771 offered to the team walk beside the cardinal ones, 3765 with the
-//! [`CARDINAL_MARGIN`] and a [`Row::sight`] that handles rows clipped by the border (1 drone
-//! 10735 -> 10426, 8 drones 1720 -> 1701; 3 drones with dropout 0.0005 6794 -> 6614). By map
+//! 3840 -> 3792 offered to the team walk beside the cardinal ones, 3771 with a
+//! [`Row::sight`] that handles rows clipped by the border, 3765 with the [`CARDINAL_MARGIN`]
+//! (1 drone 10735 -> 10426, 8 drones 1720 -> 1701; 3 drones with dropout 0.0005
+//! 6794 -> 6614; planning the 16 layouts makes a batch of the 99 maps about 40 % slower in
+//! wall time, 0.40 s -> 0.55 s with 3 drones). By map
 //! class (3 drones): Bernoulli sparse 4254 -> 4137, clustered 2517 -> 2422, dense
 //! 4817 -> 4819. Diagonal lanes alone, without the choice: 3765, 10426, 1701 (the same);
 //! cardinal lanes alone with the new sight: 3835. A dense map's lanes are worse diagonal
@@ -67,9 +69,9 @@ impl Row {
     /// `at`: the row's middle or the middle of a row beside it, else (a row clipped by the
     /// border, whose middles may lie outside) one of the positions around its first unseen
     /// cell; that cell itself when none sees them all. `None` when the row has nothing left
-    /// to see. (Trying the positions around the first cell: 3 drones 3771 -> 3765 with
-    /// diagonal lanes, whose rows the border clips at both ends of every track; 3840 -> 3835
-    /// with cardinal ones.)
+    /// to see. (Trying the positions around the first cell, 3 drones: 3792 -> 3771 with
+    /// diagonal lanes beside cardinal ones, as the border clips diagonal rows at both ends
+    /// of every track; 3840 -> 3835 with cardinal lanes alone.)
     pub fn sight(
         &self,
         footprint: &Footprint,
