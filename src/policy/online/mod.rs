@@ -1,7 +1,13 @@
 //! The `online` policy: covers by territories and re-plans from what the drones learn.
 //!
-//! - The footprint is cut into 3-wide lanes walked boustrophedon-wise and chained across
-//!   gaps, their layout chosen by simulating the team's High walk ([`territory`]); each drone
+//! - A map that turns out dense (at least `dense_percent` % Close among the first cells
+//!   known) is handed to one Low spanning-tree sweep, `mstc`'s ([`dense`]): where nearly
+//!   every cell needs its Low visit anyway, no lane layout beats it. Until that is judged a
+//!   Close start sweeps the tree and a Far one the lanes; the judgement can turn either way.
+//! - Otherwise the footprint is cut into lanes walked boustrophedon-wise and chained across gaps:
+//!   diagonal ones (a diagonal High step sees five new cells) unless cardinal 3-wide ones
+//!   are clearly sooner, the layout chosen by simulating the team's High walk
+//!   ([`territory`]); each drone
 //!   gets a contiguous piece of that walk, balanced by estimated work including the travel
 //!   from the shared start and half of each jump inside the piece, and walks it from
 //!   whichever end is nearer the start.
@@ -34,13 +40,18 @@
 //!
 //! | drones | dropout 0 (seed 0) | dropout 0.0005 (seeds 0..8) |
 //! |---|---|---|
-//! | 1 | 10643, 1.75 | 10643, 1.75 (no failure can happen) |
-//! | 3 | 3796, 1.91 | 6709, 3.25 |
-//! | 8 | 1697, 2.08 | 1878, 2.26 |
+//! | 1 | 10355, 1.67 | 10355, 1.67 (no failure can happen) |
+//! | 3 | 3730, 1.86 | 6553, 3.12 |
+//! | 8 | 1678, 2.03 | 1853, 2.20 |
 //!
-//! Every run completes. With 3 drones the ratio is 2.38 on the 37 scattered sparse maps
-//! (Bernoulli, about 20 % Close; mean 4255), 1.95 on the 33 clustered ones (under 16 % Close,
-//! a few small clusters far apart; mean 2385) and 1.27 on the 29 dense ones (mean 4817). On
+//! Every run completes. With 3 drones the ratio is 2.32 on the 37 scattered sparse maps
+//! (Bernoulli, about 20 % Close; mean 4140), 1.89 on the 33 clustered ones (under 16 % Close,
+//! a few small clusters far apart; mean 2312) and 1.22 on the 29 dense ones (mean 4820, swept
+//! by the tree; `mstc` 4773: the 8 dense maps with a Far start pay for their first High
+//! moves). Step by step (3 drones, mean, ratio): 3941.6, 1.98 -> 3839.8, 1.95
+//! (the dense hand-over) -> bound with Ascend prices, 1.94 -> 3796.2, 1.91 (lone groups on the
+//! spot) and 3764.9, 1.91 (diagonal lanes), each alone -> 3730.1, 1.86 both. The figures
+//! below were measured with cardinal lanes, before the diagonal ones. On
 //! the 70 sparse maps the drones spend about 52 % of their time at High (4.5 steps per cell
 //! revealed; 7 % of all time in High moves that reveal nothing) and most of the rest covering
 //! Close cells at Low: 24 steps per Close cell on the scattered maps (11 of them the move that
@@ -486,7 +497,7 @@ fn high_goal(row: &Row, at: DronePosition, info: &EnvironmentInfo) -> Option<Dro
 
 /// The first cell of the shortest Low path from `at` through the cells of `row` not yet
 /// covered, counting the step from its last cell to `next` (the next row's anchor). A row
-/// has at most three cells, so every order is tried. Nearest-cell-first would start a row
+/// has at most five cells, so every order is tried (120 at most). Nearest-cell-first would start a row
 /// in its middle and cross it again, and would pick a lane's last row's exit side blindly
 /// (3 drones on the nominal maps: dense 5356 -> 5334, sparse unchanged).
 fn low_goal(

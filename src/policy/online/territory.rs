@@ -1,43 +1,62 @@
-//! Territories: the footprint cut into 3-wide lanes walked boustrophedon-wise, and that walk
-//! cut into contiguous pieces of balanced estimated work, one per drone
+//! Territories: the footprint cut into lanes walked boustrophedon-wise, and that walk cut
+//! into contiguous pieces of balanced estimated work, one per drone
 //! (<https://en.wikipedia.org/wiki/Boustrophedon_cell_decomposition>).
 //!
-//! The lanes' segments are chained greedily by nearest end, then shortened by 2-opt (a
-//! stretch walked backwards) and Or-opt (a segment moved inside another, where a ragged
-//! border's nubs cost a short detour instead of a jump). The lane orientation and offset are
-//! chosen by simulating the team's High walk ([`team_high_walk`]), which counts what the
-//! jumps between row anchors do not: short rows, rows already seen on the way, travel.
+//! Lanes run diagonally on most maps: a High drone stepping diagonally (14 steps) sees five
+//! new cells, 2.8 steps a cell, against three per 10-step cardinal move, 3.33 a cell; a
+//! diagonal row is the L of cells such a step newly sees ([`diagonal_lanes`]). The lanes'
+//! segments are chained greedily by nearest end, then shortened by 2-opt (a stretch walked
+//! backwards) and Or-opt (a segment moved inside another, where a ragged border's nubs cost
+//! a short detour instead of a jump). The lane orientation and offset are chosen by
+//! simulating the team's High walk ([`team_high_walk`]), which counts what the jumps between
+//! row anchors do not: short rows, rows already seen on the way, travel.
 //! Measured on the 99 valid nominal maps with 3 drones (mean coverage time): 4082 before,
 //! 4064 with 2-opt, 4051 choosing lanes by the soonest piece finish, 4046 with Or-opt of
 //! short segments, 4028 with the team walk, 4024 with Or-opt of every segment (then 4007
 //! with drones travelling Low to their first High row, in `motion`; later 3958 -> 3944,
-//! 8 drones 1783 -> 1751, counting half of each jump inside a piece when balancing). Tried and
-//! left out: diagonal lanes (five new cells per 14-step move; sparse maps 3512 -> 3459 but
-//! dense ones 5344 -> 5759, since a Low sweep of a diagonal row needs a diagonal move per
-//! five cells), chains closed back to the start (4035), cut variants chosen by the team walk
-//! (4059), pieces walked from whichever end the team walk prefers (3 drones 4029, 8 drones
-//! 1856 -> 1843 at four times the planning time), and a motion that takes, among shortest
-//! hops, the one revealing most (neutral).
+//! 8 drones 1783 -> 1751, counting half of each jump inside a piece when balancing).
+//! Diagonal lanes, once dense maps went to the spanning-tree sweep (`dense`): 3 drones
+//! 3840 -> 3792 offered to the team walk beside the cardinal ones, 3771 with a
+//! [`Row::sight`] that handles rows clipped by the border, 3765 with the [`CARDINAL_MARGIN`]
+//! (1 drone 10735 -> 10426, 8 drones 1720 -> 1701; 3 drones with dropout 0.0005
+//! 6794 -> 6614; planning the 16 layouts makes a batch of the 99 maps about 40 % slower in
+//! wall time, 0.40 s -> 0.55 s with 3 drones). By map
+//! class (3 drones): Bernoulli sparse 4254 -> 4137, clustered 2517 -> 2422, dense
+//! 4817 -> 4819. Diagonal lanes alone, without the choice: 3765, 10426, 1701 (the same);
+//! cardinal lanes alone with the new sight: 3835. A dense map's lanes are worse diagonal
+//! (a Low sweep of an L needs four moves and a diagonal one per five cells: testMixed10 with
+//! the tree turned off, 3 drones, 4676 -> 5556), which is why the earlier attempt, before
+//! the tree, was dropped (sparse maps 3512 -> 3459, dense 5344 -> 5759).
+//! Tried and left out: chains closed back to the start (4035), cut variants chosen by the
+//! team walk (4059), pieces walked from whichever end the team walk prefers (3 drones 4029,
+//! 8 drones 1856 -> 1843 at four times the planning time), a motion that takes, among
+//! shortest hops, the one revealing most (neutral), and with diagonal lanes: `RUN_GAP` 38
+//! (a diagonal lane's turn; 3 drones 3771, 8 drones 1703), `cell_cost` 5 or 7 (3773, 3781),
+//! `window` 10 or 24 (3772, 3765), `close_percent` 40 or 60 (3778, 3763).
 
 use crate::world::{Footprint, Position};
 
 use crate::planning::octile;
 
-/// One row of one lane: up to three cells side by side, the unit of territory.
+/// One row of one lane, the unit of territory: up to three cells side by side across a
+/// cardinal lane, or the L of up to five cells a High drone newly sees stepping along a
+/// diagonal one.
 #[derive(Clone, Debug)]
 pub(super) struct Row {
     /// In-bounds cells of the row.
     pub cells: Vec<Position>,
     /// The middle of the row (in bounds or not): a drone High over it sees the whole row.
     pub centre: Position,
-    /// One step along the lane: `(0, 1)` for lanes running North–South, `(1, 0)` for East–West.
+    /// One step along the lane: `(0, 1)` for lanes running North–South, `(1, 0)` for
+    /// East–West, `(1, 1)` or `(1, -1)` for diagonal ones.
     pub along: (i32, i32),
 }
 
-/// The flight from row `a` to row `b` beyond the one 10-step move between neighbouring
-/// rows, which a row's cell cost already counts: 0 for neighbours.
+/// The flight from row `a` to row `b` beyond the one move between neighbouring rows (10
+/// steps in a cardinal lane, 14 in a diagonal one), which a row's cell cost already counts:
+/// 0 for neighbours.
 pub(super) fn jump(a: &Row, b: &Row) -> u64 {
-    octile(a.anchor(), b.anchor()).saturating_sub(10)
+    octile(a.anchor(), b.anchor()).saturating_sub(octile((0, 0), a.along))
 }
 
 impl Row {
@@ -47,8 +66,12 @@ impl Row {
     }
 
     /// A High position that sees every cell of the row for which `unseen` holds, nearest to
-    /// `at`: the row's middle or the middle of a row beside it; a cell of its own when no
-    /// middle is in bounds. `None` when the row has nothing left to see.
+    /// `at`: the row's middle or the middle of a row beside it, else (a row clipped by the
+    /// border, whose middles may lie outside) one of the positions around its first unseen
+    /// cell; that cell itself when none sees them all. `None` when the row has nothing left
+    /// to see. (Trying the positions around the first cell, 3 drones: 3792 -> 3771 with
+    /// diagonal lanes beside cardinal ones, as the border clips diagonal rows at both ends
+    /// of every track; 3840 -> 3835 with cardinal lanes alone.)
     pub fn sight(
         &self,
         footprint: &Footprint,
@@ -57,8 +80,10 @@ impl Row {
     ) -> Option<Position> {
         let first = *self.cells.iter().find(|&&c| unseen(c))?;
         let (c, s) = (self.centre, self.along);
+        let around = (-1..=1).flat_map(|dx| (-1..=1).map(move |dy| (first.0 + dx, first.1 + dy)));
         [c, (c.0 - s.0, c.1 - s.1), (c.0 + s.0, c.1 + s.1)]
             .into_iter()
+            .chain(around)
             .filter(|&p| {
                 footprint.contains(p)
                     && self
@@ -78,13 +103,15 @@ fn sees(p: Position, q: Position) -> bool {
 }
 
 /// Every row of the footprint in walking order, and where each of `drones` pieces of it ends
-/// ([`balanced_cuts`]): lanes three cells wide, walked boustrophedon-wise (one way, then
-/// back) and chained across gaps by [`chain_segments`], so consecutive rows are mostly
-/// neighbours and a High drone walking them reveals three new cells per move. Lanes run
-/// North–South or East–West and start at one of three offsets, whichever lets the team see
-/// every row soonest by [`team_high_walk`]: that counts what a ragged border costs (short
-/// rows, rows seen from a neighbour, jumps between segments) and the travel from `start` to
-/// each piece, which lanes running away from the start shorten.
+/// ([`balanced_cuts`]): lanes walked boustrophedon-wise (one way, then back) and chained
+/// across gaps by [`chain_segments`], so consecutive rows are mostly neighbours. Lanes run
+/// North–South or East–West, three cells wide at one of three offsets (three new cells per
+/// 10-step move), or diagonally, five diagonals wide at one of five offsets
+/// ([`diagonal_lanes`]: five new cells per 14-step move), whichever lets the team see every
+/// row soonest by [`team_high_walk`], cardinal lanes only when that is [`CARDINAL_MARGIN`]
+/// sooner. The walk counts what a ragged border costs (short rows, rows seen from a
+/// neighbour, jumps between segments) and the travel from `start` to each piece, which
+/// lanes running away from the start shorten.
 pub(super) fn territories(
     footprint: &Footprint,
     start: Position,
@@ -109,19 +136,29 @@ pub(super) fn territories(
         team_high_walk(footprint, &pieces, start)
     };
     let mut best: Option<(u64, Vec<Row>, Vec<usize>)> = None;
-    for transposed in [false, true] {
-        for phase in 0..3 {
-            let rows = chain_segments(lanes(footprint, transposed, phase), start);
-            let ends = balanced_cuts(&rows, start, drones, cell_cost);
-            let c = finish(&rows, &ends);
-            if best.as_ref().is_none_or(|(b, _, _)| c < *b) {
-                best = Some((c, rows, ends));
-            }
+    let cardinal = (0..6).map(|i| (lanes(footprint, i >= 3, i % 3), CARDINAL_MARGIN));
+    let diagonal = (0..10).map(|i| (diagonal_lanes(footprint, i >= 5, i % 5), 0));
+    for (layout, margin) in cardinal.chain(diagonal) {
+        let rows = chain_segments(layout, start);
+        let ends = balanced_cuts(&rows, start, drones, cell_cost);
+        let c = finish(&rows, &ends) * (100 + margin) / 100;
+        if best.as_ref().is_none_or(|(b, _, _)| c < *b) {
+            best = Some((c, rows, ends));
         }
     }
     best.map(|(_, rows, ends)| (rows, ends))
         .unwrap_or_else(|| (Vec::new(), vec![0; drones]))
 }
+
+/// How much cheaper (in percent) the team walk must find cardinal lanes than diagonal ones
+/// to take them. On the nominal maps the walk's preference for cardinal lanes was within a
+/// few percent and mostly wrong: with no margin, 8 maps of 99 (3 drones) took cardinal lanes
+/// and 6 of them ran slower for it (mean 3771 against 3765 with the margin; 8 drones 1714
+/// against 1701); a margin of 3 % already takes diagonal lanes on every map with 3 drones,
+/// 6 % with 8. Cardinal lanes stay where they are clearly sooner, as on a strip four or
+/// six cells wide (a strip three wide is walked as fast along diagonal rows, whose sight
+/// then lies on its middle line).
+const CARDINAL_MARGIN: u64 = 10;
 
 /// When the last of a team of drones, all starting High at `start`, has seen its piece (in
 /// steps): each flies to the [`Row::sight`] of its next row as the drones do (diagonal hops
@@ -136,23 +173,25 @@ fn team_high_walk(footprint: &Footprint, pieces: &[Vec<&Row>], start: Position) 
     // Per drone: where it is, its clock, its next row.
     let mut drones: Vec<(Position, u64, usize)> = vec![(start, 0, 0); pieces.len()];
     loop {
-        // The earliest drone with a row left to see, and where it goes for it.
-        let mut next: Option<(u64, usize, Position)> = None;
-        for (k, drone) in drones.iter_mut().enumerate() {
-            let (at, clock, row) = drone;
-            while let Some(r) = pieces[k].get(*row) {
-                match r.sight(footprint, *at, |q| unseen(&seen, q)) {
-                    Some(goal) => {
-                        if next.is_none_or(|(c, ..)| *clock < c) {
-                            next = Some((*clock, k, goal));
-                        }
-                        break;
-                    }
-                    None => *row += 1,
+        // The earliest drone with a row left to see (ties to the lower), and where it goes
+        // for it. Only that drone's goal is needed: finding it alone, rather than every
+        // drone's, keeps the walk cheap with many drones and layouts.
+        let mut next: Option<(usize, Position)> = None;
+        while let Some(k) = (0..drones.len())
+            .filter(|&k| drones[k].2 < pieces[k].len())
+            .min_by_key(|&k| drones[k].1)
+        {
+            let (at, _, row) = &mut drones[k];
+            let goal = pieces[k][*row].sight(footprint, *at, |q| unseen(&seen, q));
+            match goal {
+                Some(goal) => {
+                    next = Some((k, goal));
+                    break;
                 }
+                None => *row += 1,
             }
         }
-        let Some((_, k, goal)) = next else {
+        let Some((k, goal)) = next else {
             break;
         };
         let (at, clock, _) = &mut drones[k];
@@ -354,6 +393,58 @@ fn lanes(footprint: &Footprint, transposed: bool, phase: i32) -> Vec<Row> {
     rows
 }
 
+/// The rows of diagonal lanes: tracks of High positions along (1, 1) (`flipped`: along
+/// (1, −1)), five diagonals apart so the 3×3 views from one track cover a band of five
+/// diagonals and the bands tile the plane. A row is the five cells a High drone newly sees
+/// stepping onto a track position from the one before it: an L around that position, one
+/// cell on each diagonal of the band. The first track's band starts `phase` diagonals
+/// before the footprint's corner.
+fn diagonal_lanes(footprint: &Footprint, flipped: bool, phase: i32) -> Vec<Row> {
+    let grid = footprint.grid();
+    let (x0, y0) = grid.origin();
+    let (x1, y1) = (x0 + grid.width() - 1, y0 + grid.height() - 1);
+    // Work in coordinates where the lanes run along (1, 1): y mirrored when flipped.
+    let sy = if flipped { -1 } else { 1 };
+    let (v0, v1) = if flipped { (-y1, -y0) } else { (y0, y1) };
+    let real = |(x, v): (i32, i32)| (x, sy * v);
+    // Track k holds the positions (t + k, t); its band is the diagonals x − v in k−2..=k+2.
+    let (u0, u1) = (x0 - v1, x1 - v0);
+    let tracks = (u1 - u0 + 1 + phase + 4) / 5;
+    let mut rows = Vec::new();
+    for track in 0..tracks {
+        let k = u0 - phase + 2 + 5 * track;
+        // Rows whose L can reach the grid: cells x in t+k−1..=t+k+1, v in t−1..=t+1.
+        let (lo, hi) = ((x0 - k - 1).max(v0 - 1), (x1 - k + 1).min(v1 + 1));
+        let ts: Box<dyn Iterator<Item = i32>> = if track % 2 == 0 {
+            Box::new(lo..=hi)
+        } else {
+            Box::new((lo..=hi).rev())
+        };
+        for t in ts {
+            let (cx, cv) = (t + k, t);
+            let cells: Vec<Position> = [
+                (cx - 1, cv + 1),
+                (cx, cv + 1),
+                (cx + 1, cv + 1),
+                (cx + 1, cv),
+                (cx + 1, cv - 1),
+            ]
+            .into_iter()
+            .map(real)
+            .filter(|&p| footprint.contains(p))
+            .collect();
+            if !cells.is_empty() {
+                rows.push(Row {
+                    cells,
+                    centre: real((cx, cv)),
+                    along: (1, sy),
+                });
+            }
+        }
+    }
+    rows
+}
+
 /// Cuts `rows` (in walking order) into at most `drones` contiguous pieces so that the largest
 /// of "travel from `start` to the piece + its estimated work" is as small as a greedy cut can
 /// make it. Work is `cell_cost` steps per cell plus half of each jump between rows that are
@@ -423,10 +514,56 @@ mod tests {
             4,
             "lanes x = -2..0 and 1..3"
         );
-        let tall = parse("LL\nLL\nLL\nLL\n").unwrap();
-        let (best, _) = territories(tall.footprint(), (0, 0), 1, 6);
-        assert_eq!(best.len(), 4);
-        assert!(best.iter().all(|r| r.cells.len() == 2));
+    }
+
+    #[test]
+    fn a_diagonal_row_is_what_a_diagonal_step_newly_sees() {
+        let env = parse(&"LLLLLLL\n".repeat(7)).unwrap();
+        let footprint = env.footprint();
+        let view = |p: Position| -> Vec<Position> {
+            let mut v: Vec<Position> = (-1..=1)
+                .flat_map(|dx| (-1..=1).map(move |dy| (p.0 + dx, p.1 + dy)))
+                .filter(|&q| footprint.contains(q))
+                .collect();
+            v.sort();
+            v
+        };
+        for flipped in [false, true] {
+            for phase in 0..5 {
+                let rows = diagonal_lanes(footprint, flipped, phase);
+                // The rows tile the footprint: each of the 49 cells in exactly one row.
+                let mut cells: Vec<Position> = rows.iter().flat_map(|r| r.cells.clone()).collect();
+                cells.sort();
+                cells.dedup();
+                assert_eq!(cells.len(), 49);
+                assert_eq!(rows.iter().map(|r| r.cells.len()).sum::<usize>(), 49);
+                for r in &rows {
+                    assert_eq!(r.along, (1, if flipped { -1 } else { 1 }));
+                    assert!(r.cells.len() <= 5 && r.cells.iter().all(|&q| sees(r.centre, q)));
+                    // A whole row: the cells seen from its centre and not from the track
+                    // position before it.
+                    let before = (r.centre.0 - r.along.0, r.centre.1 - r.along.1);
+                    if r.cells.len() == 5 {
+                        let mut fresh: Vec<Position> = view(r.centre)
+                            .into_iter()
+                            .filter(|&q| !sees(before, q))
+                            .collect();
+                        let mut got = r.cells.clone();
+                        fresh.sort();
+                        got.sort();
+                        assert_eq!(got, fresh, "row at {:?}", r.centre);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_square_is_cut_into_diagonal_lanes() {
+        let square = parse(&format!("{}\n", "L".repeat(12)).repeat(12)).unwrap();
+        let (rows, _) = territories(square.footprint(), (0, 0), 3, 6);
+        assert!(rows.iter().all(|r| r.along.0 != 0 && r.along.1 != 0));
+        assert_eq!(rows.iter().map(|r| r.cells.len()).sum::<usize>(), 144);
     }
 
     #[test]
