@@ -132,22 +132,29 @@ fn a_program_that_exits_at_once_ends_the_scenario() {
     assert_run_fails(&exits, "exited (exit status: 3) before answering", QUICK);
 }
 
-#[test]
-fn a_program_that_sleeps_forever_times_out_and_is_killed() {
+/// Runs a Python program that, after `setup`, writes the pid `pid_of` evaluates to into a
+/// file and sleeps past the timeout; returns that pid once the scenario has failed.
+fn pid_after_timeout(setup: &str, pid_of: &str) -> String {
     let p = Programs::new();
     let pid_file = p.path("pid");
-    let sleeps = p.python(
+    let program = p.python(
         "sleeps.py",
         &format!(
-            "import os, time\nopen({:?}, 'w').write(str(os.getpid()))\ntime.sleep(1000)\n",
+            "import os, subprocess, time\n{setup}\nopen({:?}, 'w').write(str({pid_of}))\ntime.sleep(1000)\n",
             pid_file.display().to_string()
         ),
     );
-    assert_run_fails(&sleeps, "did not answer within 3 s", QUICK);
-    let pid = std::fs::read_to_string(&pid_file).expect("the program wrote its pid");
+    assert_run_fails(&program, "did not answer within 3 s", QUICK);
+    let pid = std::fs::read_to_string(&pid_file).expect("the program wrote the pid");
+    pid.trim().to_string()
+}
+
+#[test]
+fn a_program_that_sleeps_forever_times_out_and_is_killed() {
+    let pid = pid_after_timeout("", "os.getpid()");
     // Killed and reaped: no process (not even a zombie) by that id.
     assert!(
-        !Path::new(&format!("/proc/{}", pid.trim())).exists(),
+        !Path::new(&format!("/proc/{pid}")).exists(),
         "the program {pid} outlived its scenario"
     );
 }
@@ -166,18 +173,10 @@ fn runs(pid: &str) -> bool {
 /// assertion rather than by `oprc`'s output never closing.
 #[test]
 fn a_timed_out_program_takes_the_processes_it_started_with_it() {
-    let p = Programs::new();
-    let pid_file = p.path("worker");
-    let forks = p.python(
-        "forks.py",
-        &format!(
-            "import subprocess, time\nworker = subprocess.Popen(['sleep', '1000'], stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)\nopen({:?}, 'w').write(str(worker.pid))\ntime.sleep(1000)\n",
-            pid_file.display().to_string()
-        ),
-    );
-    assert_run_fails(&forks, "did not answer within 3 s", QUICK);
-    let pid = std::fs::read_to_string(&pid_file).expect("the program wrote its worker's pid");
-    assert!(!runs(pid.trim()), "the worker {pid} outlived its scenario");
+    let worker = "worker = subprocess.Popen(['sleep', '1000'], stdin=subprocess.DEVNULL, \
+                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)";
+    let pid = pid_after_timeout(worker, "worker.pid");
+    assert!(!runs(&pid), "the worker {pid} outlived its scenario");
 }
 
 #[test]

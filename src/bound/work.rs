@@ -483,6 +483,41 @@ mod tests {
         assert_eq!(ascend_prices(&strip, (1, 0)), vec![300, 300]);
     }
 
+    /// `count` random maps of `width`×`height` from a fixed LCG seeded with `seed`: a cell
+    /// is out of bounds with probability `holes` %, else Close with a probability that
+    /// rises by 1.5 % from one map to the next.
+    fn random_maps(
+        seed: u64,
+        count: u64,
+        (width, height): (usize, usize),
+        holes: u64,
+    ) -> Vec<String> {
+        let mut state = seed;
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 33) % 100
+        };
+        (0..count)
+            .map(|i| {
+                let density = i * 3 / 2;
+                (0..height)
+                    .map(|_| {
+                        (0..width)
+                            .map(|_| match next() {
+                                r if r < holes => ' ',
+                                _ if next() < density => 'H',
+                                _ => 'L',
+                            })
+                            .collect::<String>()
+                    })
+                    .collect::<Vec<_>>()
+                    .join("\n")
+            })
+            .collect()
+    }
+
     #[test]
     fn the_reveal_price_minimum_equals_trying_every_share() {
         let maps = [
@@ -494,32 +529,9 @@ mod tests {
             "LLLLH\nHHHHL",
             "H L H\nLLLLL",
         ];
-        // And 60 random 3×4 maps with holes, Close with density 0 to 0.9 (a fixed LCG),
-        // kept to at most 8 Far cells so that the 3^F shares stay few.
-        let mut state = 777u64;
-        let mut next = move || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 33) % 100
-        };
-        let random: Vec<String> = (0..60)
-            .map(|i| {
-                let density = i * 3 / 2;
-                (0..3)
-                    .map(|_| {
-                        (0..4)
-                            .map(|_| match next() {
-                                r if r < 10 => ' ',
-                                _ if next() < density => 'H',
-                                _ => 'L',
-                            })
-                            .collect::<String>()
-                    })
-                    .collect::<Vec<_>>()
-                    .join("\n")
-            })
-            .collect();
+        // And 60 random 3×4 maps with holes, Close with density 0 to 0.9, kept to at most
+        // 8 Far cells so that the 3^F shares stay few.
+        let random = random_maps(777, 60, (4, 3), 10);
         let mut checked = 0;
         for text in maps
             .iter()
@@ -582,31 +594,8 @@ mod tests {
             "LLLLLLLLLLLLLLLL\nHLLLLLLHLLLLLLLH",
             "HHLLHHLLLL\nLLLLLLLLLL\nLHLLLLLHLL\nLLLLHLLLLL\nLLLLLLLLLH",
         ];
-        // And 40 random 7×7 maps with holes, Close with density 0 to 0.6 (a fixed LCG).
-        let mut state = 12345u64;
-        let mut next = move || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 33) % 100
-        };
-        let random: Vec<String> = (0..40)
-            .map(|i| {
-                let density = i * 3 / 2;
-                (0..7)
-                    .map(|_| {
-                        (0..7)
-                            .map(|_| match next() {
-                                r if r < 8 => ' ',
-                                _ if next() < density => 'H',
-                                _ => 'L',
-                            })
-                            .collect::<String>()
-                    })
-                    .collect::<Vec<_>>()
-                    .join("\n")
-            })
-            .collect();
+        // And 40 random 7×7 maps with holes, Close with density 0 to 0.6.
+        let random = random_maps(12345, 40, (7, 7), 8);
         let mut checked = 0;
         for text in maps
             .iter()
