@@ -518,6 +518,21 @@ mod tests {
             .collect()
     }
 
+    /// The maps of `fixed` and then `random` that parse and are connected from their
+    /// default start, with their text.
+    fn connected(fixed: &[&str], random: Vec<String>) -> Vec<(String, Environment)> {
+        fixed
+            .iter()
+            .map(|t| t.to_string())
+            .chain(random)
+            .filter_map(|text| {
+                let env = parse(&text).ok()?;
+                env.validate(env.footprint().default_start()).ok()?;
+                Some((text, env))
+            })
+            .collect()
+    }
+
     #[test]
     fn the_reveal_price_minimum_equals_trying_every_share() {
         let maps = [
@@ -531,18 +546,9 @@ mod tests {
         ];
         // And 60 random 3×4 maps with holes, Close with density 0 to 0.9, kept to at most
         // 8 Far cells so that the 3^F shares stay few.
-        let random = random_maps(777, 60, (4, 3), 10);
         let mut checked = 0;
-        for text in maps
-            .iter()
-            .copied()
-            .chain(random.iter().map(String::as_str))
-        {
-            let Ok(env) = parse(text) else { continue };
+        for (text, env) in connected(&maps, random_maps(777, 60, (4, 3), 10)) {
             let start = env.footprint().default_start();
-            if env.validate(start).is_err() {
-                continue;
-            }
             let input = WorkInput::new(&env, start);
             if input.reveal_prices.len() > 8 {
                 continue;
@@ -595,17 +601,8 @@ mod tests {
             "HHLLHHLLLL\nLLLLLLLLLL\nLHLLLLLHLL\nLLLLHLLLLL\nLLLLLLLLLH",
         ];
         // And 40 random 7×7 maps with holes, Close with density 0 to 0.6.
-        let random = random_maps(12345, 40, (7, 7), 8);
         let mut checked = 0;
-        for text in maps
-            .iter()
-            .copied()
-            .chain(random.iter().map(String::as_str))
-        {
-            let Ok(env) = parse(text) else { continue };
-            if env.validate(env.footprint().default_start()).is_err() {
-                continue;
-            }
+        for (text, env) in connected(&maps, random_maps(12345, 40, (7, 7), 8)) {
             checked += 1;
             let input = WorkInput::new(&env, env.footprint().default_start());
             for drones in 1..=5 {
