@@ -170,7 +170,7 @@ const ENTRIES: &[PolicyEntry] = &[
             },
             ParamDoc {
                 name: "isolated_percent",
-                default: "13",
+                default: "14",
                 doc: "while under this percentage of the cells seen is Close, a High drone covers a small lone group of Close cells it passes on the spot; 0 never",
             },
         ],

@@ -78,6 +78,7 @@
 
 mod close_tour;
 mod dense;
+mod detour;
 mod isolated;
 mod motion;
 mod order;
@@ -136,7 +137,7 @@ impl Default for OnlineParams {
             steal_min: 150,
             dense_percent: 65,
             dense_sample: 30,
-            isolated_percent: 13,
+            isolated_percent: 14,
         }
     }
 }
@@ -407,11 +408,19 @@ impl Plan {
                 }
                 // On a sparse map, a lone group of Close cells the drone is passing is
                 // covered now: the tour's detour to it would cost more than the Descend and
-                // Ascend ([`isolated`]). Gated by the team's density (13 % Close by default), the
+                // Ascend ([`isolated`]). Gated by the team's density (14 % Close by default), the
                 // scattered maps stay as they were (the figures are in the module docs).
                 if mode == Mode::High
                     && team.0 * 100 < team.1 * u64::from(strategy.isolated_percent)
                     && let Some(c) = isolated::isolated_cell(info, at.ground)
+                {
+                    return Some(DronePosition::low(c));
+                }
+                // On any map, a Close cell beside the drone that the tour would reach only by
+                // a detour costing more than Descend, Ascend and the step aside is covered
+                // now ([`detour`]; the scattered maps 4141.9 -> 4101.6 with 3 drones).
+                if mode == Mode::High
+                    && let Some(c) = detour::detour_cell(info, at, self.rows[r].anchor())
                 {
                     return Some(DronePosition::low(c));
                 }
