@@ -6,7 +6,11 @@
 //! Measured on the 99 valid nominal maps (3 drones, no dropout), 8 kicks shorten the mean
 //! coverage time from 4063.8 to 4052.2 and take the whole batch from 0.27 s to 0.59 s of
 //! wall time (median of 5); 150 kicks give 4037.2 but about 200 ms a scenario; kicks that
-//! move only nearby segments (up to 10 cells) gave 4054.8.
+//! move only nearby segments (up to 10 cells) gave 4054.8. With the Close cells covered on
+//! the spot (shorter tours, so cheaper kicks): 0, 8, 16, 32, 64 and 150 kicks give 3712.3,
+//! 3698.6, 3694.6, 3693.4, 3690.4 and 3691.1 (the scattered maps 4135.7, 4101.6, 4091.0,
+//! 4087.8, 4079.7, 4081.5), the batch (`oprc batch … --drones 3`, median of 3) 1.12 s with
+//! 8, 1.87 s with 32, 2.79 s with 64 and 5.1 s with 150: 32 kept.
 
 use crate::planning::{GroundDistance, improve_open_tour, nearest_neighbour_tour};
 use crate::world::{EnvironmentInfo, Position};
@@ -66,7 +70,7 @@ pub(super) fn short_tour(
 }
 
 /// Kicks of the iterated local search in [`short_tour`].
-const KICKS: usize = 8;
+const KICKS: usize = 32;
 
 /// The time to fly the open tour `tour` from its first cell.
 fn open_length(tour: &[Position], dist: &mut impl FnMut(Position, Position) -> u64) -> u64 {
