@@ -21,10 +21,13 @@
 //!   those trips were most of the moves that covered nothing); it covers the rest at the end
 //!   with a short tour ([`close_tour`]: nearest neighbour, 2-opt and Or-opt over exact
 //!   ground distances, then a few double-bridge kicks).
-//! - On a sparse map (under 13 % of the cells the team has seen Close), a drone about to scan
+//! - On a sparse map (under 14 % of the cells the team has seen Close), a drone about to scan
 //!   its next row High first covers, on the spot, a small group of Close cells it is passing
 //!   that no other Classified cell lies near ([`isolated`]): the tour's detour to a lone
-//!   cluster costs more than the Descend and Ascend.
+//!   cluster costs more than the Descend and Ascend. On any map it also covers a Close cell
+//!   beside it whose share of a tour (inserted between its two nearest Classified cells, less
+//!   a charge for each Unseen cell around it) is more than Descend, Ascend and the step aside
+//!   ([`detour`]).
 //! - A drone that fails leaves its unfinished rows and Close cells to the live drone whose
 //!   work ends nearest. A drone that runs out of work takes, from the drone with the most
 //!   work left (the jumps between its rows counted), the tail of its rows or of its Close tour, whichever lets the two finish
@@ -40,18 +43,27 @@
 //!
 //! | drones | dropout 0 (seed 0) | dropout 0.0005 (seeds 0..8) |
 //! |---|---|---|
-//! | 1 | 10355, 1.67 | 10355, 1.67 (no failure can happen) |
-//! | 3 | 3730, 1.86 | 6553, 3.12 |
-//! | 8 | 1678, 2.03 | 1853, 2.20 |
+//! | 1 | 10293, 1.66 | 10293, 1.66 (no failure can happen) |
+//! | 3 | 3694, 1.83 | 6496, 3.09 |
+//! | 8 | 1659, 2.00 | 1830, 2.17 |
 //!
-//! Every run completes. With 3 drones the ratio is 2.32 on the 37 scattered sparse maps
-//! (Bernoulli, about 20 % Close; mean 4140), 1.89 on the 33 clustered ones (under 16 % Close,
-//! a few small clusters far apart; mean 2312) and 1.22 on the 29 dense ones (mean 4820, swept
+//! Every run completes. With 3 drones the ratio is 2.29 on the 37 scattered sparse maps
+//! (Bernoulli, about 20 % Close; mean 4088), 1.85 on the 33 clustered ones (under 16 % Close,
+//! a few small clusters far apart; mean 2263) and 1.22 on the 29 dense ones (mean 4819, swept
 //! by the tree; `mstc` 4773: the 8 dense maps with a Far start pay for their first High
 //! moves). Step by step (3 drones, mean, ratio): 3941.6, 1.98 -> 3839.8, 1.95
 //! (the dense hand-over) -> bound with Ascend prices, 1.94 -> 3796.2, 1.91 (lone groups on the
-//! spot) and 3764.9, 1.91 (diagonal lanes), each alone -> 3730.1, 1.86 both. The figures
-//! below were measured with cardinal lanes, before the diagonal ones. On
+//! spot) and 3764.9, 1.91 (diagonal lanes), each alone -> 3730.1, 1.86 both -> 3715.8, 1.85
+//! (the lone groups re-tuned for diagonal lanes: looked for within 2, at most 6 cells, gated
+//! at 14 %; [`isolated`]) -> 3698.6, 1.83 (cells the tour would detour for, [`detour`]) ->
+//! 3693.6, 1.83 (32 tour kicks instead of 8, [`close_tour`]). All three steps together,
+//! 1 drone 10354.7 -> 10293.1, 8 drones 1678.4 -> 1658.9, dropout 0.0005 with 3 drones
+//! 6552.8 -> 6496.0 and with 8 1852.9 -> 1830.2 (`/tmp/o2eval.sh`-style batches: `oprc batch
+//! … --policy online --drones N [--dropout 0.0005 --seeds 0..8]`). Not paid with diagonal
+//! lanes: first covering the Close cells within 14, 20, 45 or 60 steps instead of 30 when a
+//! drone turns to Low, 3700.7, 3700.1, 3699.6 and 3699.6 against 3700.1 (with the detour
+//! cells; 0, not at all, 3704.4). The figures below were measured with cardinal lanes, before
+//! the diagonal ones. On
 //! the 70 sparse maps the drones spend about 52 % of their time at High (4.5 steps per cell
 //! revealed; 7 % of all time in High moves that reveal nothing) and most of the rest covering
 //! Close cells at Low: 24 steps per Close cell on the scattered maps (11 of them the move that
@@ -143,7 +155,8 @@ impl Default for OnlineParams {
 }
 
 /// How near (in steps) a Close cell left by High rows must be for a drone turning to Low to
-/// cover it before its next row.
+/// cover it before its next row (other reaches did not pay with diagonal lanes either: module
+/// docs).
 const NEAR_CLOSE: u64 = 30;
 
 /// Estimated steps to cover a Close cell of a tour, travel included.
