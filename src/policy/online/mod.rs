@@ -322,7 +322,10 @@ impl Plan {
             if let Some((r, mode)) = agent.current {
                 let row = &self.rows[r];
                 let goal = match mode {
-                    Mode::High => high_goal(row, at, info),
+                    Mode::High => {
+                        let next = agent.rows.front().map(|&n| self.rows[n].anchor());
+                        high_goal(row, at, next, info)
+                    }
                     Mode::Low => {
                         let next = agent.rows.front().map(|&n| self.rows[n].anchor());
                         low_goal(row, at, next, info)
@@ -487,9 +490,16 @@ fn piece_order(rows: &[Row], piece: std::ops::Range<usize>, start: Position) -> 
     order
 }
 
-/// A High position that sees every Unseen cell of `row` ([`Row::sight`]).
-fn high_goal(row: &Row, at: DronePosition, info: &EnvironmentInfo) -> Option<DronePosition> {
-    row.sight(info.footprint(), at.ground, |q| {
+/// A High position that sees every Unseen cell of `row` ([`Row::sight`]), chosen with the
+/// way on to `next` (the anchor of the drone's next row) counted: a row clipped by the
+/// border or partly seen can often be seen from a position on the way to the next one.
+fn high_goal(
+    row: &Row,
+    at: DronePosition,
+    next: Option<Position>,
+    info: &EnvironmentInfo,
+) -> Option<DronePosition> {
+    row.sight(info.footprint(), at.ground, next, |q| {
         info.get(q) == Some(PatchInfo::Unseen)
     })
     .map(DronePosition::high)

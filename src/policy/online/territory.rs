@@ -65,22 +65,34 @@ impl Row {
         self.centre
     }
 
-    /// A High position that sees every cell of the row for which `unseen` holds, nearest to
-    /// `at`: the row's middle or the middle of a row beside it, else (a row clipped by the
-    /// border, whose middles may lie outside) one of the positions around its first unseen
-    /// cell; that cell itself when none sees them all. `None` when the row has nothing left
-    /// to see. (Trying the positions around the first cell, 3 drones: 3792 -> 3771 with
-    /// diagonal lanes beside cardinal ones, as the border clips diagonal rows at both ends
-    /// of every track; 3840 -> 3835 with cardinal lanes alone.)
+    /// A High position that sees every cell of the row for which `unseen` holds: the row's
+    /// middle or the middle of a row beside it, else (a row clipped by the border, whose
+    /// middles may lie outside) one of the positions around its first unseen cell; that cell
+    /// itself when none sees them all. `None` when the row has nothing left to see. Of
+    /// these, the one nearest to `at`, counting the way on to `next` (the next row's anchor)
+    /// when given; ties go to the one that sees the most unseen cells besides. (Trying the
+    /// positions around the first cell, 3 drones: 3792 -> 3771 with diagonal lanes beside
+    /// cardinal ones, as the border clips diagonal rows at both ends of every track; 3840 ->
+    /// 3835 with cardinal lanes alone. The way on and the tie-break: 3730.1 -> 3714.9, see
+    /// the module docs.)
     pub fn sight(
         &self,
         footprint: &Footprint,
         at: Position,
+        next: Option<Position>,
         unseen: impl Fn(Position) -> bool,
     ) -> Option<Position> {
         let first = *self.cells.iter().find(|&&c| unseen(c))?;
         let (c, s) = (self.centre, self.along);
         let around = (-1..=1).flat_map(|dx| (-1..=1).map(move |dy| (first.0 + dx, first.1 + dy)));
+        let way = |p: Position| octile(at, p) + next.map_or(0, |n| octile(p, n));
+        // Unseen cells in bounds a drone over `p` sees (negated: more sorts first).
+        let reveal = |p: Position| {
+            -((-1..=1)
+                .flat_map(|dx| (-1..=1).map(move |dy| (p.0 + dx, p.1 + dy)))
+                .filter(|&q| footprint.contains(q) && unseen(q))
+                .count() as i64)
+        };
         [c, (c.0 - s.0, c.1 - s.1), (c.0 + s.0, c.1 + s.1)]
             .into_iter()
             .chain(around)
@@ -92,7 +104,7 @@ impl Row {
                         .filter(|&&q| unseen(q))
                         .all(|&q| sees(p, q))
             })
-            .min_by_key(|&p| octile(at, p))
+            .min_by_key(|&p| (way(p), reveal(p)))
             .or(Some(first))
     }
 }
@@ -182,7 +194,9 @@ fn team_high_walk(footprint: &Footprint, pieces: &[Vec<&Row>], start: Position) 
             .min_by_key(|&k| drones[k].1)
         {
             let (at, _, row) = &mut drones[k];
-            let goal = pieces[k][*row].sight(footprint, *at, |q| unseen(&seen, q));
+            // Without the way on to the next row: the walk chose worse layouts with it
+            // (3 drones 3714.9 -> 3718.3, 8 drones 1677.2 -> 1680.3).
+            let goal = pieces[k][*row].sight(footprint, *at, None, |q| unseen(&seen, q));
             match goal {
                 Some(goal) => {
                     next = Some((k, goal));
