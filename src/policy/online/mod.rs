@@ -323,7 +323,7 @@ impl Plan {
                 let row = &self.rows[r];
                 let goal = match mode {
                     Mode::High => {
-                        let next = agent.rows.front().map(|&n| self.rows[n].anchor());
+                        let next = next_to_see(&self.rows, &agent.rows, info);
                         high_goal(row, at, next, info)
                     }
                     Mode::Low => {
@@ -489,6 +489,26 @@ fn piece_order(rows: &[Row], piece: std::ops::Range<usize>, start: Position) -> 
     }
     order
 }
+
+/// Where a High drone goes after its current row: the anchor of the first of its next
+/// [`LOOK_AHEAD`] rows that still has an Unseen cell (rows seen on the way are skipped),
+/// else of its next row. (Taking the next row whatever it holds, 3 drones 3714.9 against
+/// 3712.9, 1 drone 10321.1 against 10308.0.)
+fn next_to_see(rows: &[Row], ids: &VecDeque<usize>, info: &EnvironmentInfo) -> Option<Position> {
+    ids.iter()
+        .take(LOOK_AHEAD)
+        .map(|&n| &rows[n])
+        .find(|r| {
+            r.cells
+                .iter()
+                .any(|&q| info.get(q) == Some(PatchInfo::Unseen))
+        })
+        .or_else(|| ids.front().map(|&n| &rows[n]))
+        .map(Row::anchor)
+}
+
+/// How many of its next rows [`next_to_see`] looks through.
+const LOOK_AHEAD: usize = 4;
 
 /// A High position that sees every Unseen cell of `row` ([`Row::sight`]), chosen with the
 /// way on to `next` (the anchor of the drone's next row) counted: a row clipped by the

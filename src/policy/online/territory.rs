@@ -93,7 +93,7 @@ impl Row {
                 .filter(|&q| footprint.contains(q) && unseen(q))
                 .count() as i64)
         };
-        [c, (c.0 - s.0, c.1 - s.1), (c.0 + s.0, c.1 + s.1)]
+        let sights = [c, (c.0 - s.0, c.1 - s.1), (c.0 + s.0, c.1 + s.1)]
             .into_iter()
             .chain(around)
             .filter(|&p| {
@@ -103,9 +103,27 @@ impl Row {
                         .iter()
                         .filter(|&&q| unseen(q))
                         .all(|&q| sees(p, q))
-            })
-            .min_by_key(|&p| (way(p), reveal(p)))
-            .or(Some(first))
+            });
+        // The shortest way first, then (only among those, which keeps the team walk cheap)
+        // the most revealing.
+        let mut best: Option<(u64, Position)> = None;
+        let mut tied = Vec::new();
+        for p in sights {
+            let w = way(p);
+            match best {
+                Some((b, _)) if w > b => {}
+                Some((b, _)) if w == b => tied.push(p),
+                _ => {
+                    best = Some((w, p));
+                    tied.clear();
+                    tied.push(p);
+                }
+            }
+        }
+        if tied.len() > 1 {
+            return tied.into_iter().min_by_key(|&p| reveal(p));
+        }
+        best.map(|(_, p)| p).or(Some(first))
     }
 }
 
