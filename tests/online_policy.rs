@@ -179,7 +179,7 @@ fn online_three_drone_coverage_time_on_the_sample_is_unchanged() {
         .iter()
         .map(|name| run(&load(&nominal(name)), &config(3)).time)
         .sum();
-    assert_eq!(total, 35704);
+    assert_eq!(total, 35616);
 }
 
 /// On a dense map whose start is Close, `online` sweeps the `mstc` tree from the first step
@@ -219,10 +219,10 @@ fn online_changes_course_when_the_first_cells_contradict_the_start() {
 #[test]
 fn online_covers_lone_close_groups_on_the_spot_unless_told_not_to() {
     let env = load(&nominal("testMixed44.env"));
-    assert_eq!(run(&env, &config(3)).time, 1772);
+    assert_eq!(run(&env, &config(3)).time, 1768);
     let mut never = PolicySpec::named("online");
     never.params.insert("isolated_percent".into(), 0.into());
-    assert_eq!(run_policy(&env, &config(3), never).time, 2104);
+    assert_eq!(run_policy(&env, &config(3), never).time, 2082);
 }
 
 #[test]

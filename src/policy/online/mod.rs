@@ -493,7 +493,8 @@ fn piece_order(rows: &[Row], piece: std::ops::Range<usize>, start: Position) -> 
 /// Where a High drone goes after its current row: the anchor of the first of its next
 /// [`LOOK_AHEAD`] rows that still has an Unseen cell (rows seen on the way are skipped),
 /// else of its next row. (Taking the next row whatever it holds, 3 drones 3714.9 against
-/// 3712.9, 1 drone 10321.1 against 10308.0.)
+/// 3712.8, 1 drone 10321.1 against 10307.2; looking through 2 or 4 rows, 3713.1 and 3712.9,
+/// through 16 the same as 8.)
 fn next_to_see(rows: &[Row], ids: &VecDeque<usize>, info: &EnvironmentInfo) -> Option<Position> {
     ids.iter()
         .take(LOOK_AHEAD)
@@ -508,7 +509,7 @@ fn next_to_see(rows: &[Row], ids: &VecDeque<usize>, info: &EnvironmentInfo) -> O
 }
 
 /// How many of its next rows [`next_to_see`] looks through.
-const LOOK_AHEAD: usize = 4;
+const LOOK_AHEAD: usize = 8;
 
 /// A High position that sees every Unseen cell of `row` ([`Row::sight`]), chosen with the
 /// way on to `next` (the anchor of the drone's next row) counted: a row clipped by the
