@@ -40,17 +40,22 @@
 //!
 //! | drones | dropout 0 (seed 0) | dropout 0.0005 (seeds 0..8) |
 //! |---|---|---|
-//! | 1 | 10355, 1.67 | 10355, 1.67 (no failure can happen) |
-//! | 3 | 3730, 1.86 | 6553, 3.12 |
-//! | 8 | 1678, 2.03 | 1853, 2.20 |
+//! | 1 | 10307, 1.66 | 10307, 1.66 (no failure can happen) |
+//! | 3 | 3713, 1.84 | 6519, 3.10 |
+//! | 8 | 1677, 2.02 | 1850, 2.20 |
 //!
 //! Every run completes. With 3 drones the ratio is 2.32 on the 37 scattered sparse maps
-//! (Bernoulli, about 20 % Close; mean 4140), 1.89 on the 33 clustered ones (under 16 % Close,
-//! a few small clusters far apart; mean 2312) and 1.22 on the 29 dense ones (mean 4820, swept
+//! (Bernoulli, about 20 % Close; mean 4139), 1.86 on the 33 clustered ones (under 16 % Close,
+//! a few small clusters far apart; mean 2263) and 1.22 on the 29 dense ones (mean 4818, swept
 //! by the tree; `mstc` 4773: the 8 dense maps with a Far start pay for their first High
 //! moves). Step by step (3 drones, mean, ratio): 3941.6, 1.98 -> 3839.8, 1.95
 //! (the dense hand-over) -> bound with Ascend prices, 1.94 -> 3796.2, 1.91 (lone groups on the
-//! spot) and 3764.9, 1.91 (diagonal lanes), each alone -> 3730.1, 1.86 both. The figures
+//! spot) and 3764.9, 1.91 (diagonal lanes), each alone -> 3730.1, 1.86 both -> 3712.8, 1.84
+//! (a High row's sight chosen with the way on to the next row counted, [`territory`]; by
+//! class 4140 -> 4139, 2312 -> 2263, 4820 -> 4818). On the 70 sparse maps the High moves now
+//! take 343750 drone-steps (352966 before the way on; cardinal ones 111270 -> 82440) for the
+//! 81802 cells they show first, Close ones included: 4.20 steps a cell against 2.8 for an
+//! open diagonal step; 7.5 % of all time is High moves that show nothing. The figures
 //! below were measured with cardinal lanes, before the diagonal ones. On
 //! the 70 sparse maps the drones spend about 52 % of their time at High (4.5 steps per cell
 //! revealed; 7 % of all time in High moves that reveal nothing) and most of the rest covering

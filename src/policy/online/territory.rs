@@ -33,6 +33,24 @@
 //! shortest hops, the one revealing most (neutral), and with diagonal lanes: `RUN_GAP` 38
 //! (a diagonal lane's turn; 3 drones 3771, 8 drones 1703), `cell_cost` 5 or 7 (3773, 3781),
 //! `window` 10 or 24 (3772, 3765), `close_percent` 40 or 60 (3778, 3763).
+//!
+//! Where the High steps went (70 sparse maps, 3 drones, replays): of 352966 drone-steps in
+//! High moves, 111270 were cardinal moves (three new cells at best) and 54466 moves that
+//! showed nothing; in the replays many of the cardinal ones were a drone stepping off its
+//! track to the nearest [`Row::sight`] of a clipped or partly seen row and back. A
+//! sight chosen with the way on to the drone's next row counted (the first of its next 8
+//! rows with something Unseen), ties to the position that shows the most unseen cells:
+//! 3 drones 3730.1 -> 3712.8 (clustered 2312 -> 2263, Bernoulli 4140 -> 4139, dense 4820 ->
+//! 4818), 1 drone 10354.7 -> 10307.2, 8 drones 1678.4 -> 1676.6, with dropout 0.0005
+//! 6552.8 -> 6518.8 and 1852.9 -> 1849.7; High drone-steps 352966 -> 343750, cardinal
+//! 111270 -> 82440. Measured and left out on the way (the way on to the next row's anchor,
+//! 3 drones 3714.9 with the tie-break): the tie-break alone (no change), the
+//! way on alone (3727.2; 8 drones 1676.1), the way on in [`team_high_walk`] too (3718.3,
+//! 8 drones 1680.3: the walk then picks worse layouts), half the way on (3719.4), the way
+//! on only when the next row is within 30 or 60 steps (3713.2, 3713.9, but 1 drone 10325.2
+//! and 8 drones 1678.7), the next row's own sight instead of its anchor (3716.3), looking
+//! through 2 or 4 rows instead of 8 (3713.1, 3712.9); [`CARDINAL_MARGIN`] 0, 5 or 20 with
+//! the new sight (3720.8, 3714.9 with 8 drones 1677.9, and the same as 10).
 
 use crate::world::{Footprint, Position};
 
@@ -73,7 +91,7 @@ impl Row {
     /// when given; ties go to the one that sees the most unseen cells besides. (Trying the
     /// positions around the first cell, 3 drones: 3792 -> 3771 with diagonal lanes beside
     /// cardinal ones, as the border clips diagonal rows at both ends of every track; 3840 ->
-    /// 3835 with cardinal lanes alone. The way on and the tie-break: 3730.1 -> 3714.9, see
+    /// 3835 with cardinal lanes alone. The way on and the tie-break: 3730.1 -> 3712.8, see
     /// the module docs.)
     pub fn sight(
         &self,
