@@ -50,7 +50,8 @@
 //! on only when the next row is within 30 or 60 steps (3713.2, 3713.9, but 1 drone 10325.2
 //! and 8 drones 1678.7), the next row's own sight instead of its anchor (3716.3), looking
 //! through 2 or 4 rows instead of 8 (3713.1, 3712.9); [`CARDINAL_MARGIN`] 0, 5 or 20 with
-//! the new sight (3720.8, 3714.9 with 8 drones 1677.9, and the same as 10).
+//! the new sight (3720.8, 3714.9 with 8 drones 1677.9, and the same as 10); the same way
+//! on for a Low row's exit (`low_goal`: no change on any row).
 
 use crate::world::{Footprint, Position};
 
