@@ -43,20 +43,22 @@
 //!
 //! | drones | dropout 0 (seed 0) | dropout 0.0005 (seeds 0..8) |
 //! |---|---|---|
-//! | 1 | 10293, 1.66 | 10293, 1.66 (no failure can happen) |
-//! | 3 | 3694, 1.83 | 6496, 3.09 |
-//! | 8 | 1659, 2.00 | 1830, 2.17 |
+//! | 1 | 10234, 1.65 | 10234, 1.65 (no failure can happen) |
+//! | 3 | 3673, 1.82 | 6465, 3.06 |
+//! | 8 | 1655, 1.99 | 1822, 2.15 |
 //!
-//! Every run completes. With 3 drones the ratio is 2.29 on the 37 scattered sparse maps
-//! (Bernoulli, about 20 % Close; mean 4088), 1.85 on the 33 clustered ones (under 16 % Close,
-//! a few small clusters far apart; mean 2263) and 1.22 on the 29 dense ones (mean 4819, swept
+//! Every run completes. With 3 drones the ratio is 2.27 on the 37 scattered sparse maps
+//! (Bernoulli, about 20 % Close; mean 4060), 1.83 on the 33 clustered ones (under 16 % Close,
+//! a few small clusters far apart; mean 2234) and 1.22 on the 29 dense ones (mean 4818, swept
 //! by the tree; `mstc` 4773: the 8 dense maps with a Far start pay for their first High
 //! moves). Step by step (3 drones, mean, ratio): 3941.6, 1.98 -> 3839.8, 1.95
 //! (the dense hand-over) -> bound with Ascend prices, 1.94 -> 3796.2, 1.91 (lone groups on the
 //! spot) and 3764.9, 1.91 (diagonal lanes), each alone -> 3730.1, 1.86 both -> 3715.8, 1.85
 //! (the lone groups re-tuned for diagonal lanes: looked for within 2, at most 6 cells, gated
 //! at 14 %; [`isolated`]) -> 3698.6, 1.83 (cells the tour would detour for, [`detour`]) ->
-//! 3693.6, 1.83 (32 tour kicks instead of 8, [`close_tour`]). All three steps together,
+//! 3693.6, 1.83 (32 tour kicks instead of 8, [`close_tour`]) -> 3673.4, 1.82 (a High row's
+//! sight chosen with the way on to the next row counted, [`territory`]; alone it took 3730.1
+//! to 3712.8, nearly all on the clustered maps). The three Close steps together,
 //! 1 drone 10354.7 -> 10293.1, 8 drones 1678.4 -> 1658.9, dropout 0.0005 with 3 drones
 //! 6552.8 -> 6496.0 and with 8 1852.9 -> 1830.2 (`/tmp/o2eval.sh`-style batches: `oprc batch
 //! … --policy online --drones N [--dropout 0.0005 --seeds 0..8]`). Not paid with diagonal
@@ -336,7 +338,10 @@ impl Plan {
             if let Some((r, mode)) = agent.current {
                 let row = &self.rows[r];
                 let goal = match mode {
-                    Mode::High => high_goal(row, at, info),
+                    Mode::High => {
+                        let next = next_to_see(&self.rows, &agent.rows, info);
+                        high_goal(row, at, next, info)
+                    }
                     Mode::Low => {
                         let next = agent.rows.front().map(|&n| self.rows[n].anchor());
                         low_goal(row, at, next, info)
@@ -509,9 +514,37 @@ fn piece_order(rows: &[Row], piece: std::ops::Range<usize>, start: Position) -> 
     order
 }
 
-/// A High position that sees every Unseen cell of `row` ([`Row::sight`]).
-fn high_goal(row: &Row, at: DronePosition, info: &EnvironmentInfo) -> Option<DronePosition> {
-    row.sight(info.footprint(), at.ground, |q| {
+/// Where a High drone goes after its current row: the anchor of the first of its next
+/// [`LOOK_AHEAD`] rows that still has an Unseen cell (rows seen on the way are skipped),
+/// else of its next row. (Taking the next row whatever it holds, 3 drones 3714.9 against
+/// 3712.8, 1 drone 10321.1 against 10307.2; looking through 2 or 4 rows, 3713.1 and 3712.9,
+/// through 16 the same as 8.)
+fn next_to_see(rows: &[Row], ids: &VecDeque<usize>, info: &EnvironmentInfo) -> Option<Position> {
+    ids.iter()
+        .take(LOOK_AHEAD)
+        .map(|&n| &rows[n])
+        .find(|r| {
+            r.cells
+                .iter()
+                .any(|&q| info.get(q) == Some(PatchInfo::Unseen))
+        })
+        .or_else(|| ids.front().map(|&n| &rows[n]))
+        .map(Row::anchor)
+}
+
+/// How many of its next rows [`next_to_see`] looks through.
+const LOOK_AHEAD: usize = 8;
+
+/// A High position that sees every Unseen cell of `row` ([`Row::sight`]), chosen with the
+/// way on to `next` (the anchor of the drone's next row) counted: a row clipped by the
+/// border or partly seen can often be seen from a position on the way to the next one.
+fn high_goal(
+    row: &Row,
+    at: DronePosition,
+    next: Option<Position>,
+    info: &EnvironmentInfo,
+) -> Option<DronePosition> {
+    row.sight(info.footprint(), at.ground, next, |q| {
         info.get(q) == Some(PatchInfo::Unseen)
     })
     .map(DronePosition::high)

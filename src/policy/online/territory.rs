@@ -33,6 +33,25 @@
 //! shortest hops, the one revealing most (neutral), and with diagonal lanes: `RUN_GAP` 38
 //! (a diagonal lane's turn; 3 drones 3771, 8 drones 1703), `cell_cost` 5 or 7 (3773, 3781),
 //! `window` 10 or 24 (3772, 3765), `close_percent` 40 or 60 (3778, 3763).
+//!
+//! Where the High steps went (70 sparse maps, 3 drones, replays): of 352966 drone-steps in
+//! High moves, 111270 were cardinal moves (three new cells at best) and 54466 moves that
+//! showed nothing; in the replays many of the cardinal ones were a drone stepping off its
+//! track to the nearest [`Row::sight`] of a clipped or partly seen row and back. A
+//! sight chosen with the way on to the drone's next row counted (the first of its next 8
+//! rows with something Unseen), ties to the position that shows the most unseen cells:
+//! 3 drones 3730.1 -> 3712.8 (clustered 2312 -> 2263, Bernoulli 4140 -> 4139, dense 4820 ->
+//! 4818), 1 drone 10354.7 -> 10307.2, 8 drones 1678.4 -> 1676.6, with dropout 0.0005
+//! 6552.8 -> 6518.8 and 1852.9 -> 1849.7; High drone-steps 352966 -> 343750, cardinal
+//! 111270 -> 82440. Measured and left out on the way (the way on to the next row's anchor,
+//! 3 drones 3714.9 with the tie-break): the tie-break alone (no change), the
+//! way on alone (3727.2; 8 drones 1676.1), the way on in [`team_high_walk`] too (3718.3,
+//! 8 drones 1680.3: the walk then picks worse layouts), half the way on (3719.4), the way
+//! on only when the next row is within 30 or 60 steps (3713.2, 3713.9, but 1 drone 10325.2
+//! and 8 drones 1678.7), the next row's own sight instead of its anchor (3716.3), looking
+//! through 2 or 4 rows instead of 8 (3713.1, 3712.9); [`CARDINAL_MARGIN`] 0, 5 or 20 with
+//! the new sight (3720.8, 3714.9 with 8 drones 1677.9, and the same as 10); the same way
+//! on for a Low row's exit (`low_goal`: no change on any row).
 
 use crate::world::{Footprint, Position};
 
@@ -65,23 +84,35 @@ impl Row {
         self.centre
     }
 
-    /// A High position that sees every cell of the row for which `unseen` holds, nearest to
-    /// `at`: the row's middle or the middle of a row beside it, else (a row clipped by the
-    /// border, whose middles may lie outside) one of the positions around its first unseen
-    /// cell; that cell itself when none sees them all. `None` when the row has nothing left
-    /// to see. (Trying the positions around the first cell, 3 drones: 3792 -> 3771 with
-    /// diagonal lanes beside cardinal ones, as the border clips diagonal rows at both ends
-    /// of every track; 3840 -> 3835 with cardinal lanes alone.)
+    /// A High position that sees every cell of the row for which `unseen` holds: the row's
+    /// middle or the middle of a row beside it, else (a row clipped by the border, whose
+    /// middles may lie outside) one of the positions around its first unseen cell; that cell
+    /// itself when none sees them all. `None` when the row has nothing left to see. Of
+    /// these, the one nearest to `at`, counting the way on to `next` (the next row's anchor)
+    /// when given; ties go to the one that sees the most unseen cells besides. (Trying the
+    /// positions around the first cell, 3 drones: 3792 -> 3771 with diagonal lanes beside
+    /// cardinal ones, as the border clips diagonal rows at both ends of every track; 3840 ->
+    /// 3835 with cardinal lanes alone. The way on and the tie-break: 3730.1 -> 3712.8, see
+    /// the module docs.)
     pub fn sight(
         &self,
         footprint: &Footprint,
         at: Position,
+        next: Option<Position>,
         unseen: impl Fn(Position) -> bool,
     ) -> Option<Position> {
         let first = *self.cells.iter().find(|&&c| unseen(c))?;
         let (c, s) = (self.centre, self.along);
         let around = (-1..=1).flat_map(|dx| (-1..=1).map(move |dy| (first.0 + dx, first.1 + dy)));
-        [c, (c.0 - s.0, c.1 - s.1), (c.0 + s.0, c.1 + s.1)]
+        let way = |p: Position| octile(at, p) + next.map_or(0, |n| octile(p, n));
+        // Unseen cells in bounds a drone over `p` sees (negated: more sorts first).
+        let reveal = |p: Position| {
+            -((-1..=1)
+                .flat_map(|dx| (-1..=1).map(move |dy| (p.0 + dx, p.1 + dy)))
+                .filter(|&q| footprint.contains(q) && unseen(q))
+                .count() as i64)
+        };
+        let sights = [c, (c.0 - s.0, c.1 - s.1), (c.0 + s.0, c.1 + s.1)]
             .into_iter()
             .chain(around)
             .filter(|&p| {
@@ -91,9 +122,27 @@ impl Row {
                         .iter()
                         .filter(|&&q| unseen(q))
                         .all(|&q| sees(p, q))
-            })
-            .min_by_key(|&p| octile(at, p))
-            .or(Some(first))
+            });
+        // The shortest way first, then (only among those, which keeps the team walk cheap)
+        // the most revealing.
+        let mut best: Option<(u64, Position)> = None;
+        let mut tied = Vec::new();
+        for p in sights {
+            let w = way(p);
+            match best {
+                Some((b, _)) if w > b => {}
+                Some((b, _)) if w == b => tied.push(p),
+                _ => {
+                    best = Some((w, p));
+                    tied.clear();
+                    tied.push(p);
+                }
+            }
+        }
+        if tied.len() > 1 {
+            return tied.into_iter().min_by_key(|&p| reveal(p));
+        }
+        best.map(|(_, p)| p).or(Some(first))
     }
 }
 
@@ -182,7 +231,9 @@ fn team_high_walk(footprint: &Footprint, pieces: &[Vec<&Row>], start: Position) 
             .min_by_key(|&k| drones[k].1)
         {
             let (at, _, row) = &mut drones[k];
-            let goal = pieces[k][*row].sight(footprint, *at, |q| unseen(&seen, q));
+            // Without the way on to the next row: the walk chose worse layouts with it
+            // (3 drones 3714.9 -> 3718.3, 8 drones 1677.2 -> 1680.3).
+            let goal = pieces[k][*row].sight(footprint, *at, None, |q| unseen(&seen, q));
             match goal {
                 Some(goal) => {
                     next = Some((k, goal));
