@@ -10,7 +10,8 @@
 //! the spot (shorter tours, so cheaper kicks): 0, 8, 16, 32, 64 and 150 kicks give 3712.3,
 //! 3698.6, 3694.6, 3693.4, 3690.4 and 3691.1 (the scattered maps 4135.7, 4101.6, 4091.0,
 //! 4087.8, 4079.7, 4081.5), the batch (`oprc batch … --drones 3`, median of 3) 1.12 s with
-//! 8, 1.87 s with 32, 2.79 s with 64 and 5.1 s with 150: 32 kept.
+//! 8, 1.87 s with 32, 2.79 s with 64 and 5.1 s with 150, on a machine shared with other
+//! builds: 32 kept (on a quiet machine the final build's batch takes 0.99 s, median of 3).
 
 use crate::planning::{GroundDistance, improve_open_tour, nearest_neighbour_tour};
 use crate::world::{EnvironmentInfo, Position};
