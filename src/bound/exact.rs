@@ -45,7 +45,8 @@ use pathfinding::directed::astar::astar;
 use thiserror::Error;
 
 use crate::world::{
-    Action, Altitude, DetailReq, DronePosition, EnvError, Environment, Position, Time, is_valid,
+    Action, Altitude, DetailReq, DronePosition, EnvError, Environment, Position, Time,
+    block_around, is_valid,
 };
 
 /// The largest environment the search accepts. The number of covered sets grows as 2^cells:
@@ -202,8 +203,7 @@ impl Routes {
             let (x, y) = here.ground;
             arrival[node] = match here.altitude {
                 Altitude::Low => 1 << (node / 2),
-                Altitude::High => (-1..=1)
-                    .flat_map(|dy| (-1..=1).map(move |dx| (x + dx, y + dy)))
+                Altitude::High => block_around((x, y))
                     .filter_map(|p| cells.binary_search(&p).ok())
                     .filter(|&c| detail(c) == Some(DetailReq::Far))
                     .fold(0, |set, c| set | 1 << c),

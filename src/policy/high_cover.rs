@@ -8,7 +8,9 @@
 //! reverse, visiting at Low what is still not covered there: the Close cells its High pass
 //! classified, and any cell an off-centre view missed. Far cells it saw are skipped.
 
-use crate::world::{Altitude, DetailReq, DronePosition, Environment, Footprint, Patch, Position};
+use crate::world::{
+    Altitude, DetailReq, DronePosition, Environment, Footprint, Patch, Position, block_around,
+};
 
 /// Which altitude the coverage runs at.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -124,8 +126,7 @@ impl SuperCells {
     /// The in-bounds cells of super-cell `s`, row by row.
     fn cells(&self, footprint: &Footprint, s: Position) -> Vec<Position> {
         let (cx, cy) = self.centre(s);
-        (-1..=1)
-            .flat_map(|dy| (-1..=1).map(move |dx| (cx + dx, cy + dy)))
+        block_around((cx, cy))
             .filter(|&p| footprint.contains(p))
             .collect()
     }

@@ -26,7 +26,7 @@ use crate::planning::{
 };
 use crate::world::{
     Action, Altitude, DetailReq, Drone, DronePosition, EnvironmentInfo, NextActions, Patch,
-    PatchInfo, Position, Time, VerticalDir, WorldView, find_drone,
+    PatchInfo, Position, Time, VerticalDir, WorldView, block_around, find_drone,
 };
 
 use super::crew::{Leg, command_waiting, deployment_cell, newly_failed};
@@ -608,15 +608,9 @@ fn join_contiguous(jobs: &mut VecDeque<Job>) {
 
 /// Unseen cells in the 3×3 block a High drone over `p` sees.
 fn unseen_around(info: &EnvironmentInfo, p: Position) -> u64 {
-    let mut n = 0;
-    for dy in -1..=1 {
-        for dx in -1..=1 {
-            if info.get((p.0 + dx, p.1 + dy)) == Some(PatchInfo::Unseen) {
-                n += 1;
-            }
-        }
-    }
-    n
+    block_around(p)
+        .filter(|&q| info.get(q) == Some(PatchInfo::Unseen))
+        .count() as u64
 }
 
 impl Policy for HighSweepFirstPolicy {

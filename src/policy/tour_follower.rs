@@ -14,7 +14,7 @@ use super::{Annotation, PersistentPolicy, Policy};
 use crate::planning::{chebyshev, ground_path};
 use crate::world::{
     Action, Altitude, Drone, DronePosition, NextActions, PatchInfo, Position, Time, VerticalDir,
-    WorldView,
+    WorldView, block_around,
 };
 
 /// One drone's share of the work.
@@ -81,9 +81,7 @@ fn is_done(view: &WorldView<'_>, target: DronePosition) -> bool {
             .info
             .get(target.ground)
             .is_none_or(PatchInfo::is_fully_observed),
-        Altitude::High => (-1..=1).all(|dy| {
-            (-1..=1).all(|dx| view.info.get((x + dx, y + dy)) != Some(PatchInfo::Unseen))
-        }),
+        Altitude::High => block_around((x, y)).all(|p| view.info.get(p) != Some(PatchInfo::Unseen)),
     }
 }
 

@@ -20,6 +20,12 @@ pub const NEIGHBOR_OFFSETS: [(i32, i32); 8] = [
     (-1, -1),
 ];
 
+/// The 3×3 block centred on `p`, row by row (y, then x): what a drone High over `p` sees
+/// (in bounds or not).
+pub fn block_around((x, y): Position) -> impl Iterator<Item = Position> {
+    (-1..=1).flat_map(move |dy| (-1..=1).map(move |dx| (x + dx, y + dy)))
+}
+
 /// How closely a cell must be seen before it counts as covered.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum DetailReq {

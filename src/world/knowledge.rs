@@ -3,7 +3,7 @@
 use std::sync::Arc;
 
 use super::drone::{Altitude, DronePosition};
-use super::environment::{DetailReq, Environment, Footprint, Patch, Position};
+use super::environment::{DetailReq, Environment, Footprint, Patch, Position, block_around};
 
 /// The state of knowledge about one footprint cell. Knowledge only moves forward:
 /// `Unseen` → `Classified(Close)` → `FullyObserved`, or straight to `FullyObserved`.
@@ -86,15 +86,11 @@ impl EnvironmentInfo {
                 }
             }
             Altitude::High => {
-                let (x, y) = at.ground;
-                for dy in -1..=1 {
-                    for dx in -1..=1 {
-                        let p = (x + dx, y + dy);
-                        if let Some(i) = grid.index(p)
-                            && self.footprint.contains(p)
-                        {
-                            self.see(i, env.detail_at(i), false);
-                        }
+                for p in block_around(at.ground) {
+                    if let Some(i) = grid.index(p)
+                        && self.footprint.contains(p)
+                    {
+                        self.see(i, env.detail_at(i), false);
                     }
                 }
             }

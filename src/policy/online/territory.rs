@@ -53,7 +53,7 @@
 //! the new sight (3720.8, 3714.9 with 8 drones 1677.9, and the same as 10); the same way
 //! on for a Low row's exit (`low_goal`: no change on any row).
 
-use crate::world::{Footprint, Position};
+use crate::world::{Footprint, Position, block_around};
 
 use crate::planning::octile;
 
@@ -103,18 +103,17 @@ impl Row {
     ) -> Option<Position> {
         let first = *self.cells.iter().find(|&&c| unseen(c))?;
         let (c, s) = (self.centre, self.along);
-        let around = (-1..=1).flat_map(|dx| (-1..=1).map(move |dy| (first.0 + dx, first.1 + dy)));
         let way = |p: Position| octile(at, p) + next.map_or(0, |n| octile(p, n));
         // Unseen cells in bounds a drone over `p` sees (negated: more sorts first).
         let reveal = |p: Position| {
-            -((-1..=1)
-                .flat_map(|dx| (-1..=1).map(move |dy| (p.0 + dx, p.1 + dy)))
+            -(block_around(p)
                 .filter(|&q| footprint.contains(q) && unseen(q))
                 .count() as i64)
         };
         let sights = [c, (c.0 - s.0, c.1 - s.1), (c.0 + s.0, c.1 + s.1)]
             .into_iter()
-            .chain(around)
+            // Column by column (x, then y): ties between equal ways go to the first found.
+            .chain((-1..=1).flat_map(|dx| (-1..=1).map(move |dy| (first.0 + dx, first.1 + dy))))
             .filter(|&p| {
                 footprint.contains(p)
                     && self
@@ -255,11 +254,9 @@ fn team_high_walk(footprint: &Footprint, pieces: &[Vec<&Row>], start: Position) 
             *clock += octile(*at, hop);
             *at = hop;
         }
-        for dx in -1..=1 {
-            for dy in -1..=1 {
-                if let Some(i) = grid.index((at.0 + dx, at.1 + dy)) {
-                    seen[i] = true;
-                }
+        for p in block_around(*at) {
+            if let Some(i) = grid.index(p) {
+                seen[i] = true;
             }
         }
     }
@@ -466,11 +463,10 @@ fn diagonal_lanes(footprint: &Footprint, flipped: bool, phase: i32) -> Vec<Row> 
         let k = u0 - phase + 2 + 5 * track;
         // Rows whose L can reach the grid: cells x in t+k−1..=t+k+1, v in t−1..=t+1.
         let (lo, hi) = ((x0 - k - 1).max(v0 - 1), (x1 - k + 1).min(v1 + 1));
-        let ts: Box<dyn Iterator<Item = i32>> = if track % 2 == 0 {
-            Box::new(lo..=hi)
-        } else {
-            Box::new((lo..=hi).rev())
-        };
+        let mut ts: Vec<i32> = (lo..=hi).collect();
+        if track % 2 == 1 {
+            ts.reverse();
+        }
         for t in ts {
             let (cx, cv) = (t + k, t);
             let cells: Vec<Position> = [
@@ -572,10 +568,7 @@ mod tests {
         let env = parse(&"LLLLLLL\n".repeat(7)).unwrap();
         let footprint = env.footprint();
         let view = |p: Position| -> Vec<Position> {
-            let mut v: Vec<Position> = (-1..=1)
-                .flat_map(|dx| (-1..=1).map(move |dy| (p.0 + dx, p.1 + dy)))
-                .filter(|&q| footprint.contains(q))
-                .collect();
+            let mut v: Vec<Position> = block_around(p).filter(|&q| footprint.contains(q)).collect();
             v.sort();
             v
         };
