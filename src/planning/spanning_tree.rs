@@ -148,8 +148,9 @@ fn edge_class(footprint: &Footprint, grid: &BlockGrid, a: usize, side: usize, b:
 }
 
 /// The STC spanning tree over `grid`, rooted at the block of `root_cell`: Kruskal's minimum
-/// spanning tree (pathfinding's `kruskal_indices`) under [`edge_class`] weights, with
-/// North–South edges preferred on ties (long straight runs, thesis section 1.1.1), oriented
+/// spanning tree (pathfinding's `kruskal_indices`) under `edge_class` weights (crossings
+/// where both facing pairs of sub-cells are in bounds first), with North–South edges
+/// preferred on ties (long straight runs, thesis section 1.1.1), oriented
 /// from the root, with subtrees that hold no in-bounds cell pruned.
 ///
 /// ```

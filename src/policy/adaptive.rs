@@ -126,7 +126,7 @@ pub struct Learned {
     /// Running means over every scenario learned from.
     pub mean_density: f64,
     pub mean_agreement: f64,
-    /// Per arm of [`Arm::ALL`], in that order, its last [`MAX_TRIALS`] trials.
+    /// Per arm of [`Arm::ALL`], in that order, its last `MAX_TRIALS` (500) trials.
     pub trials: Vec<Vec<Trial>>,
 }
 

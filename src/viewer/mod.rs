@@ -1,7 +1,7 @@
 //! The replay viewer's interactive half (issue 3): what is shown ([`session`]), playback and
 //! input logic in plain Rust ([`state`]), the overlays drawn over a frame ([`overlay`]), and
-//! the macroquad window ([`window`], feature `viewer`), which only translates input and
-//! draws the same [`Scene`](crate::render::Scene) the CPU renderer draws.
+//! the macroquad window (`window`, built with the feature `viewer`), which only translates
+//! input and draws the same [`Scene`](crate::render::Scene) the CPU renderer draws.
 
 pub mod overlay;
 pub mod session;
