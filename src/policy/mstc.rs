@@ -14,8 +14,12 @@
 use crate::planning::DistanceField;
 use std::cell::RefCell;
 
+use crate::planning::octile;
 use crate::planning::spanning_tree::{best_loop, ground_time, tree_edges};
-use crate::world::{Altitude, Drone, DronePosition, Footprint, Position, Time, WorldView};
+use crate::world::{
+    Altitude, Drone, DronePosition, EnvironmentInfo, Footprint, PatchInfo, Position, Time,
+    WorldView,
+};
 
 use super::crew::deployment_cell;
 use super::high_cover::{CoverAltitude, plan_targets};
@@ -78,6 +82,44 @@ pub(crate) fn low_sweep(
         altitude: CoverAltitude::Low,
     };
     plan.follower(footprint, start, drones)
+}
+
+/// The Low `mstc` sweep for `drones` that may have left `start` (where they were deployed),
+/// as `online` plans it when a map it began with lanes turns out dense: the loop from
+/// `start`, without the cells `info` already holds FullyObserved, cut into balanced segments
+/// as for `mstc`, each walked from the end nearer its drone. Drones all still Low on `start`
+/// fly exactly [`low_sweep`]'s tours. (Giving the segments to the drones by a bottleneck
+/// assignment of flight plus segment instead changed the 10 dense nominal maps with a Far
+/// start by under 4 steps on average: the drones are still near the start.)
+pub(crate) fn low_sweep_from(
+    info: &EnvironmentInfo,
+    start: Position,
+    drones: &[(Drone, DronePosition)],
+) -> TourFollower {
+    let footprint = info.footprint();
+    if drones.iter().all(|(_, p)| *p == DronePosition::low(start)) {
+        return low_sweep(footprint, start, drones.iter().map(|&(d, _)| d).collect());
+    }
+    let (tour, grid, tree) = best_loop(footprint, start);
+    let cells: Vec<Position> = tour[1..]
+        .iter()
+        .copied()
+        .filter(|&c| !info.get(c).is_some_and(PatchInfo::is_fully_observed))
+        .collect();
+    let segments = balanced_segments(footprint, start, &cells, drones.len());
+    let assignments = drones
+        .iter()
+        .zip(segments)
+        .map(|(&(d, at), mut s)| {
+            if let (Some(&a), Some(&b)) = (s.first(), s.last())
+                && octile(at.ground, b) < octile(at.ground, a)
+            {
+                s.reverse();
+            }
+            (d, s.into_iter().map(DronePosition::low).collect())
+        })
+        .collect();
+    TourFollower::new(assignments, start, true, true).with_edges(tree_edges(&grid, &tree))
 }
 
 /// The STC loop from `start` cut into `k` balanced segments; the tree's edges go to `edges`.

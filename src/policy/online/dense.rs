@@ -10,7 +10,12 @@
 //!
 //! The judgement is made once, as soon as the team knows the detail of `sample` cells (those
 //! round the start): a map whose sample is at least `percent` Close is swept by the tree,
-//! any other stays with the lanes, which choose per region. A map dense round the start and
+//! any other stays with the lanes, which choose per region. Until then a Close start sweeps
+//! the tree, and so does a Far one as soon as the cells known, a High view's worth at least,
+//! are `percent` Close ([`looks_dense_so_far`]): waiting for the sample cost the 10 dense
+//! nominal maps with a Far start 132 steps each with 3 drones (4909 against `mstc`'s 4777;
+//! now 4813), since the lanes' drones reveal little at first and are elsewhere when the tree
+//! begins, which is then planned from where they are (`mstc::low_sweep_from`). A map dense round the start and
 //! sparse elsewhere is therefore swept Low throughout; the nominal maps are not like that
 //! (their generators are uniform over the map), and `dense_percent=101` turns the hand-over
 //! off.
@@ -30,6 +35,31 @@ pub(super) fn looks_dense(info: &EnvironmentInfo, sample: u32, percent: u32) -> 
     if percent > 100 {
         return Some(false);
     }
+    let (close, known) = known_close(info);
+    let dense = 100 * close >= u64::from(percent) * known;
+    let share = f64::from(percent) / 100.0;
+    let spread = (known as f64 * share * (1.0 - share)).sqrt();
+    let off = (close as f64 - share * known as f64).abs();
+    let settled = known >= u64::from(sample).max(1) || (known > 0 && off >= DECISIVE * spread);
+    settled.then_some(dense)
+}
+
+/// How many cells must be known before [`looks_dense_so_far`] trusts them: a High view's.
+const FIRST_LOOK: u64 = 9;
+
+/// Whether the cells known so far, before the judgement, are enough to start the tree sweep
+/// anyway: at least [`FIRST_LOOK`] of them, and at least `percent` of those Close. On a dense
+/// map with a Far start the lanes' drones otherwise fly High or Low for a hundred steps or
+/// more until the sample is known, and the tree then begins where they no longer are; a
+/// sparse map almost never looks like this (its sequential test settles it within a few
+/// cells).
+pub(super) fn looks_dense_so_far(info: &EnvironmentInfo, percent: u32) -> bool {
+    let (close, known) = known_close(info);
+    percent <= 100 && known >= FIRST_LOOK && 100 * close >= u64::from(percent) * known
+}
+
+/// How many of the cells known (seen from High or covered) are Close, and how many are known.
+fn known_close(info: &EnvironmentInfo) -> (u64, u64) {
     let (mut close, mut known) = (0u64, 0u64);
     for (_, patch) in info.cells() {
         match patch {
@@ -39,12 +69,7 @@ pub(super) fn looks_dense(info: &EnvironmentInfo, sample: u32, percent: u32) -> 
         }
         known += 1;
     }
-    let dense = 100 * close >= u64::from(percent) * known;
-    let share = f64::from(percent) / 100.0;
-    let spread = (known as f64 * share * (1.0 - share)).sqrt();
-    let off = (close as f64 - share * known as f64).abs();
-    let settled = known >= u64::from(sample).max(1) || (known > 0 && off >= DECISIVE * spread);
-    settled.then_some(dense)
+    (close, known)
 }
 
 #[cfg(test)]
@@ -78,6 +103,19 @@ mod tests {
         let even = "HHHHHHHHHHHHHLLLLLLL";
         assert_eq!(looks_dense(&known(even, 20), 20, 65), Some(true));
         assert_eq!(looks_dense(&known(even, 20), 20, 66), Some(false));
+    }
+
+    #[test]
+    fn the_tree_starts_early_only_on_a_high_views_worth_of_mostly_close_cells() {
+        let row = "LHHHHHLHHHLLLLLLLL";
+        // 6 Close of 8 known: too few cells, however Close.
+        assert!(!looks_dense_so_far(&known(row, 8), 65));
+        // 7 Close of 9 (78 %), 8 of 11 (73 %), 8 of 12 (67 %), 8 of 13 (62 %).
+        assert!(looks_dense_so_far(&known(row, 9), 65));
+        assert!(looks_dense_so_far(&known(row, 11), 65));
+        assert!(looks_dense_so_far(&known(row, 12), 65));
+        assert!(!looks_dense_so_far(&known(row, 13), 65));
+        assert!(!looks_dense_so_far(&known(row, 9), 101));
     }
 
     #[test]

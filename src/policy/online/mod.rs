@@ -3,7 +3,9 @@
 //! - A map that turns out dense (at least `dense_percent` % Close among the first cells
 //!   known) is handed to one Low spanning-tree sweep, `mstc`'s ([`dense`]): where nearly
 //!   every cell needs its Low visit anyway, no lane layout beats it. Until that is judged a
-//!   Close start sweeps the tree and a Far one the lanes; the judgement can turn either way.
+//!   Close start sweeps the tree, and a Far one the lanes until the cells known (a High
+//!   view's worth at least) are `dense_percent` % Close; the tree is then planned from where
+//!   the drones are, without the cells already covered. The judgement can turn either way.
 //! - Otherwise the footprint is cut into lanes walked boustrophedon-wise and chained across gaps:
 //!   diagonal ones (a diagonal High step sees five new cells) unless cardinal 3-wide ones
 //!   are clearly sooner, the layout chosen by simulating the team's High walk
@@ -43,22 +45,26 @@
 //!
 //! | drones | dropout 0 (seed 0) | dropout 0.0005 (seeds 0..8) |
 //! |---|---|---|
-//! | 1 | 10234, 1.65 | 10234, 1.65 (no failure can happen) |
-//! | 3 | 3673, 1.82 | 6465, 3.06 |
-//! | 8 | 1655, 1.99 | 1822, 2.15 |
+//! | 1 | 10215, 1.65 | 10215, 1.65 (no failure can happen) |
+//! | 3 | 3664, 1.81 | 6447, 3.06 |
+//! | 8 | 1649, 1.99 | 1816, 2.15 |
 //!
 //! Every run completes. With 3 drones the ratio is 2.27 on the 37 scattered sparse maps
 //! (Bernoulli, about 20 % Close; mean 4060), 1.83 on the 33 clustered ones (under 16 % Close,
-//! a few small clusters far apart; mean 2234) and 1.22 on the 29 dense ones (mean 4818, swept
-//! by the tree; `mstc` 4773: the 8 dense maps with a Far start pay for their first High
-//! moves). Step by step (3 drones, mean, ratio): 3941.6, 1.98 -> 3839.8, 1.95
+//! a few small clusters far apart; mean 2234) and 1.21 on the 29 dense ones (mean 4785, swept
+//! by the tree; `mstc` 4773: the 10 dense maps with a Far start pay for their first moves on
+//! the lanes, 4813 against 4777, where waiting for the 30-cell sample cost 4909). Step by step (3 drones, mean, ratio): 3941.6, 1.98 -> 3839.8, 1.95
 //! (the dense hand-over) -> bound with Ascend prices, 1.94 -> 3796.2, 1.91 (lone groups on the
 //! spot) and 3764.9, 1.91 (diagonal lanes), each alone -> 3730.1, 1.86 both -> 3715.8, 1.85
 //! (the lone groups re-tuned for diagonal lanes: looked for within 2, at most 6 cells, gated
 //! at 14 %; [`isolated`]) -> 3698.6, 1.83 (cells the tour would detour for, [`detour`]) ->
 //! 3693.6, 1.83 (32 tour kicks instead of 8, [`close_tour`]) -> 3673.4, 1.82 (a High row's
 //! sight chosen with the way on to the next row counted, [`territory`]; alone it took 3730.1
-//! to 3712.8, nearly all on the clustered maps). The three Close steps together,
+//! to 3712.8, nearly all on the clustered maps) -> 3663.7, 1.81 (a Far start turns to the
+//! tree once its first known cells look dense, [`dense`]; the sparse maps unchanged, the
+//! dense ones with a Far start 4909.2 -> 4813.4; 1 drone 10233.6 -> 10214.9, 8 drones
+//! 1654.9 -> 1649.4, dropout 0.0005 with 3 drones 6465.4 -> 6447.1 and with 8 1822.0 ->
+//! 1816.1). The three Close steps together,
 //! 1 drone 10354.7 -> 10293.1, 8 drones 1678.4 -> 1658.9, dropout 0.0005 with 3 drones
 //! 6552.8 -> 6496.0 and with 8 1852.9 -> 1830.2 (`/tmp/o2eval.sh`-style batches: `oprc batch
 //! … --policy online --drones N [--dropout 0.0005 --seeds 0..8]`). Not paid with diagonal
@@ -107,7 +113,7 @@ use crate::world::{
     WorldView, find_drone,
 };
 
-use super::mstc::low_sweep;
+use super::mstc::low_sweep_from;
 use super::tour_follower::TourFollower;
 use super::{Annotation, PersistentPolicy, Policy};
 use crate::planning::{GroundDistance, octile};
@@ -202,7 +208,8 @@ pub struct OnlinePolicy {
     /// The spanning-tree sweep at Low that covers a dense map instead of the lanes ([`dense`]).
     tree: Option<TourFollower>,
     /// Whether the map has been judged dense or not; until then a Close start sweeps the
-    /// tree and a Far one the lanes.
+    /// tree and a Far one the lanes, until the cells known look dense
+    /// ([`dense::looks_dense_so_far`]).
     judged: bool,
 }
 
@@ -619,11 +626,19 @@ impl Policy for OnlinePolicy {
                 && params.dense_percent <= 100
                 && matches!(view.info.get(plan.start),
                     Some(PatchInfo::FullyObserved(p)) if p.detail() == DetailReq::Close);
+            // A Far start scans its lanes until the cells known (a High view's worth at
+            // least) look dense; the test then goes on, and may still turn back to the lanes.
+            let look =
+                dense.is_none() && dense::looks_dense_so_far(view.info, params.dense_percent);
             if dense == Some(false) {
                 self.tree = None;
-            } else if self.tree.is_none() && (dense == Some(true) || close_start) {
-                let drones = view.ensemble.iter().map(|&(d, _)| d).collect();
-                self.tree = Some(low_sweep(view.info.footprint(), plan.start, drones));
+            } else if self.tree.is_none() && (dense == Some(true) || close_start || look) {
+                let drones: Vec<(Drone, DronePosition)> = view
+                    .ensemble
+                    .iter()
+                    .map(|&(d, s)| (d, s.position()))
+                    .collect();
+                self.tree = Some(low_sweep_from(view.info, plan.start, &drones));
             }
         }
         if let Some(tree) = &mut self.tree {
