@@ -15,10 +15,18 @@
 //! are `percent` Close ([`looks_dense_so_far`]): waiting for the sample cost the 10 dense
 //! nominal maps with a Far start 132 steps each with 3 drones (4909 against `mstc`'s 4777;
 //! now 4813), since the lanes' drones reveal little at first and are elsewhere when the tree
-//! begins, which is then planned from where they are (`mstc::low_sweep_from`). A map dense round the start and
-//! sparse elsewhere is therefore swept Low throughout; the nominal maps are not like that
-//! (their generators are uniform over the map), and `dense_percent=101` turns the hand-over
-//! off.
+//! begins, which is then planned from where they are (`mstc::low_sweep_from`). A map dense
+//! round the start and sparse elsewhere is therefore swept Low throughout; the nominal maps
+//! are not like that (their generators are uniform over the map), and `dense_percent=101`
+//! turns the hand-over off.
+//!
+//! Not paid (3 drones, the 10 dense maps with a Far start; the sparse ones with a Far start in
+//! brackets, 3990.5 scattered and 2280.7 clustered as they are): sweeping the tree from every
+//! start until the test says otherwise, 4777.2 but (4011.3, 2298.3); the same with the first
+//! drone ascending on the start to look first, 4782.6 (4011.2, 2293.7); the first drone
+//! ascending first under the lanes, 4807.4; starting the tree at 50 or 55 % Close instead of
+//! 65, 4807.2 and 4805.0 (the sparse maps unchanged; these three measured with the segments
+//! given by a bottleneck assignment).
 
 use crate::world::{DetailReq, EnvironmentInfo, PatchInfo};
 
