@@ -91,7 +91,7 @@ fn adaptive_learns_low_sweeping_on_dense_maps_and_keeps_its_state() {
     assert_eq!(adaptive[0]["time"], online[0]["time"]);
     // On dense maps sweeping Low wins; once every arm was tried (5 scenarios) and a few more
     // seen, the last 8 scenarios are within 5 % of `lsp` and no slower than `online` (which
-    // sweeps a dense map Low itself, along `mstc`'s tree: on these maps the last 8 take 7874
+    // sweeps a dense map Low itself, along `mstc`'s tree: on these maps the last 8 take 7864
     // steps flown as `online` flies them, 8416 as `lsp`).
     let last8 = |lines: &[serde_json::Value]| -> u64 {
         lines[8..]

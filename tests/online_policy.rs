@@ -179,7 +179,7 @@ fn online_three_drone_coverage_time_on_the_sample_is_unchanged() {
         .iter()
         .map(|name| run(&load(&nominal(name)), &config(3)).time)
         .sum();
-    assert_eq!(total, 35514);
+    assert_eq!(total, 35502);
 }
 
 /// On a dense map whose start is Close, `online` sweeps the `mstc` tree from the first step
@@ -203,12 +203,12 @@ fn online_sweeps_a_dense_map_with_a_close_start_as_mstc_does() {
 /// A dense map whose start is Far begins with the lanes and turns to the tree as soon as the
 /// cells known (at least 9, a High view's worth) are 65 % Close, planned from where the
 /// drones then are (before that hand-over it waited for the 30-cell sample: 4008; `mstc`
-/// 3778); a sparse map whose start is Close begins with the tree and turns to the lanes once
+/// 3778; planned from the start, not from the drones, 3828); a sparse map whose start is Close begins with the tree and turns to the lanes once
 /// its first cells are plainly sparse.
 #[test]
 fn online_changes_course_when_the_first_cells_contradict_the_start() {
     let dense = load(&nominal("testMixed33.env"));
-    assert_eq!(run(&dense, &config(3)).time, 3828);
+    assert_eq!(run(&dense, &config(3)).time, 3798);
     assert_eq!(run_policy(&dense, &config(3), lanes_only()).time, 4946);
     let sparse = load(&nominal("testMixed29.env"));
     assert_eq!(run(&sparse, &config(3)).time, 2056);

@@ -87,10 +87,16 @@ pub(crate) fn low_sweep(
 /// The Low `mstc` sweep for `drones` that may have left `start` (where they were deployed),
 /// as `online` plans it when a map it began with lanes turns out dense: the loop from
 /// `start`, without the cells `info` already holds FullyObserved, cut into balanced segments
-/// as for `mstc`, each walked from the end nearer its drone. Drones all still Low on `start`
-/// fly exactly [`low_sweep`]'s tours. (Giving the segments to the drones by a bottleneck
-/// assignment of flight plus segment instead changed the 10 dense nominal maps with a Far
-/// start by under 4 steps on average: the drones are still near the start.)
+/// as for `mstc`, each given to a drone so that the last to finish (flight to the nearer end,
+/// then the segment: [`segment_cost`]) finishes soonest ([`bottleneck_assignment`]) and
+/// walked from the end nearer it. The drones have walked the lanes for a while, so the loop
+/// is also opened elsewhere than at the start, up to [`OPENINGS`] cells along it either
+/// way, and the opening whose last drone finishes soonest is kept. Drones all still Low on
+/// `start` fly exactly [`low_sweep`]'s tours. (On the 10 dense nominal maps with a Far start:
+/// segments given in drone order, walked from the end nearer the drone, 3 drones 4813.4, 8
+/// drones 2018.2; as here, 4802.8 and 2006.4; with 40 openings, 4802.0 and 2004.4. On a
+/// 256×256 map 80 % Close with 100 drones and a Far start, the whole run takes 0.78 s
+/// against 0.36 s with the loop opened at the start only.)
 pub(crate) fn low_sweep_from(
     info: &EnvironmentInfo,
     start: Position,
@@ -106,7 +112,27 @@ pub(crate) fn low_sweep_from(
         .copied()
         .filter(|&c| !info.get(c).is_some_and(PatchInfo::is_fully_observed))
         .collect();
-    let segments = balanced_segments(footprint, start, &cells, drones.len());
+    let n = cells.len();
+    let k = drones.len();
+    // Where the loop is opened: at the start as `mstc` does first (ties keep it), then
+    // [`OPENINGS`] cells either way along it.
+    let near = (1..OPENINGS.min(n)).chain(n.saturating_sub(OPENINGS).max(OPENINGS)..n);
+    let mut best: Option<(Time, Vec<Vec<Position>>)> = None;
+    for r in std::iter::once(0).chain(near) {
+        let opened: Vec<Position> = cells[r..].iter().chain(&cells[..r]).copied().collect();
+        let segments = balanced_segments(footprint, start, &opened, k);
+        let cost: Vec<Vec<Time>> = drones
+            .iter()
+            .map(|&(_, at)| segments.iter().map(|s| segment_cost(at, s)).collect())
+            .collect();
+        let of = bottleneck_assignment(&cost);
+        let worst = of.iter().enumerate().map(|(i, &j)| cost[i][j]).max();
+        if best.as_ref().is_none_or(|b| worst.unwrap_or(0) < b.0) {
+            let given = of.iter().map(|&j| segments[j].clone()).collect();
+            best = Some((worst.unwrap_or(0), given));
+        }
+    }
+    let segments = best.map(|b| b.1).unwrap_or_default();
     let assignments = drones
         .iter()
         .zip(segments)
@@ -120,6 +146,96 @@ pub(crate) fn low_sweep_from(
         })
         .collect();
     TourFollower::new(assignments, start, true, true).with_edges(tree_edges(&grid, &tree))
+}
+
+/// How many cells either way along the loop from the start [`low_sweep_from`] tries opening it.
+const OPENINGS: usize = 16;
+
+/// The time a drone at `at` needs for segment `s`: its flight to the nearer end (a Descend
+/// first if it is High), then the segment.
+fn segment_cost(at: DronePosition, s: &[Position]) -> Time {
+    let (Some(&a), Some(&b)) = (s.first(), s.last()) else {
+        return 0;
+    };
+    let descend = if at.altitude == Altitude::High { 10 } else { 0 };
+    let length: Time = s.windows(2).map(|w| octile(w[0], w[1])).sum();
+    descend + octile(at.ground, a).min(octile(at.ground, b)) + length
+}
+
+/// For a square matrix `cost[i][j]` (drone i taking segment j), a segment for each drone,
+/// all different, with the largest cost as small as possible: binary search over the costs
+/// that occur, each tried with Kuhn's augmenting paths (drones and segments in index order,
+/// so the answer is deterministic); then pairs are swapped while that lowers the total
+/// within the bound.
+fn bottleneck_assignment(cost: &[Vec<Time>]) -> Vec<usize> {
+    let n = cost.len();
+    let mut values: Vec<Time> = cost.iter().flatten().copied().collect();
+    values.sort_unstable();
+    values.dedup();
+    fn augment(
+        i: usize,
+        limit: Time,
+        cost: &[Vec<Time>],
+        seen: &mut [bool],
+        owner: &mut [Option<usize>],
+    ) -> bool {
+        for j in 0..cost.len() {
+            if cost[i][j] > limit || seen[j] {
+                continue;
+            }
+            seen[j] = true;
+            if owner[j].is_none_or(|o| augment(o, limit, cost, seen, owner)) {
+                owner[j] = Some(i);
+                return true;
+            }
+        }
+        false
+    }
+    let matching = |limit: Time| -> Option<Vec<usize>> {
+        // owner[j]: the drone holding segment j.
+        let mut owner: Vec<Option<usize>> = vec![None; n];
+        for i in 0..n {
+            let mut seen = vec![false; n];
+            if !augment(i, limit, cost, &mut seen, &mut owner) {
+                return None;
+            }
+        }
+        let mut of = vec![0; n];
+        for (j, o) in owner.iter().enumerate() {
+            if let Some(i) = *o {
+                of[i] = j;
+            }
+        }
+        Some(of)
+    };
+    let (mut lo, mut hi) = (0, values.len().saturating_sub(1));
+    while lo < hi {
+        let mid = lo + (hi - lo) / 2;
+        if matching(values[mid]).is_some() {
+            hi = mid;
+        } else {
+            lo = mid + 1;
+        }
+    }
+    let Some(limit) = values.get(lo).copied() else {
+        return (0..n).collect();
+    };
+    let mut of = matching(limit).unwrap_or_else(|| (0..n).collect());
+    let mut improved = true;
+    while improved {
+        improved = false;
+        for a in 0..n {
+            for b in a + 1..n {
+                let (x, y) = (of[a], of[b]);
+                let swapped = cost[a][y] + cost[b][x];
+                if swapped < cost[a][x] + cost[b][y] && cost[a][y] <= limit && cost[b][x] <= limit {
+                    of.swap(a, b);
+                    improved = true;
+                }
+            }
+        }
+    }
+    of
 }
 
 /// The STC loop from `start` cut into `k` balanced segments; the tree's edges go to `edges`.

@@ -14,7 +14,7 @@
 //! the tree, and so does a Far one as soon as the cells known, a High view's worth at least,
 //! are `percent` Close ([`looks_dense_so_far`]): waiting for the sample cost the 10 dense
 //! nominal maps with a Far start 132 steps each with 3 drones (4909 against `mstc`'s 4777;
-//! now 4813), since the lanes' drones reveal little at first and are elsewhere when the tree
+//! now 4803), since the lanes' drones reveal little at first and are elsewhere when the tree
 //! begins, which is then planned from where they are (`mstc::low_sweep_from`). A map dense
 //! round the start and sparse elsewhere is therefore swept Low throughout; the nominal maps
 //! are not like that (their generators are uniform over the map), and `dense_percent=101`

@@ -46,14 +46,14 @@
 //! | drones | dropout 0 (seed 0) | dropout 0.0005 (seeds 0..8) |
 //! |---|---|---|
 //! | 1 | 10215, 1.65 | 10215, 1.65 (no failure can happen) |
-//! | 3 | 3664, 1.81 | 6447, 3.06 |
-//! | 8 | 1649, 1.99 | 1816, 2.15 |
+//! | 3 | 3663, 1.81 | 6443, 3.06 |
+//! | 8 | 1648, 1.99 | 1816, 2.15 |
 //!
 //! Every run completes. With 3 drones the ratio is 2.27 on the 37 scattered sparse maps
 //! (Bernoulli, about 20 % Close; mean 4060), 1.83 on the 33 clustered ones (under 16 % Close,
-//! a few small clusters far apart; mean 2234) and 1.21 on the 29 dense ones (mean 4785, swept
+//! a few small clusters far apart; mean 2234) and 1.21 on the 29 dense ones (mean 4782, swept
 //! by the tree; `mstc` 4773: the 10 dense maps with a Far start pay for their first moves on
-//! the lanes, 4813 against 4777, where waiting for the 30-cell sample cost 4909). Step by step (3 drones, mean, ratio): 3941.6, 1.98 -> 3839.8, 1.95
+//! the lanes, 4803 against 4777, where waiting for the 30-cell sample cost 4909). Step by step (3 drones, mean, ratio): 3941.6, 1.98 -> 3839.8, 1.95
 //! (the dense hand-over) -> bound with Ascend prices, 1.94 -> 3796.2, 1.91 (lone groups on the
 //! spot) and 3764.9, 1.91 (diagonal lanes), each alone -> 3730.1, 1.86 both -> 3715.8, 1.85
 //! (the lone groups re-tuned for diagonal lanes: looked for within 2, at most 6 cells, gated
@@ -62,9 +62,10 @@
 //! sight chosen with the way on to the next row counted, [`territory`]; alone it took 3730.1
 //! to 3712.8, nearly all on the clustered maps) -> 3663.7, 1.81 (a Far start turns to the
 //! tree once its first known cells look dense, [`dense`]; the sparse maps unchanged, the
-//! dense ones with a Far start 4909.2 -> 4813.4; 1 drone 10233.6 -> 10214.9, 8 drones
-//! 1654.9 -> 1649.4, dropout 0.0005 with 3 drones 6465.4 -> 6447.1 and with 8 1822.0 ->
-//! 1816.1). The three Close steps together,
+//! dense ones with a Far start 4909.2 -> 4813.4) -> 3662.6, 1.81 (that tree planned from
+//! where the drones are: 4802.8; `mstc::low_sweep_from`). Both together, 1 drone 10233.6 ->
+//! 10214.6, 8 drones 1654.9 -> 1648.2, dropout 0.0005 with 3 drones 6465.4 -> 6443.1 and
+//! with 8 1822.0 -> 1815.5. The three Close steps together,
 //! 1 drone 10354.7 -> 10293.1, 8 drones 1678.4 -> 1658.9, dropout 0.0005 with 3 drones
 //! 6552.8 -> 6496.0 and with 8 1852.9 -> 1830.2 (`/tmp/o2eval.sh`-style batches: `oprc batch
 //! … --policy online --drones N [--dropout 0.0005 --seeds 0..8]`). Not paid with diagonal
