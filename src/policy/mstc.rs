@@ -324,3 +324,20 @@ pub(crate) fn balanced_segments(
     segments.resize(k, Vec::new());
     segments
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_assignment_minimises_the_largest_cost_then_the_total() {
+        // In index order drone 1 would take 9; crossed over, neither takes more than 2.
+        assert_eq!(bottleneck_assignment(&[vec![5, 1], vec![2, 9]]), vec![1, 0]);
+        // No assignment keeps every cost to 3; of the two that keep it to 4, the swaps find
+        // the one with the least total, 4 + 4 + 1 against 3 + 3 + 4.
+        let cost = [vec![4, 3, 9], vec![3, 9, 4], vec![9, 1, 4]];
+        let of = bottleneck_assignment(&cost);
+        assert_eq!(of, vec![0, 2, 1]);
+        assert_eq!(bottleneck_assignment(&[]), Vec::<usize>::new());
+    }
+}
