@@ -98,13 +98,14 @@ mod motion;
 mod order;
 mod rebalance;
 mod strategy;
+mod team_tours;
 mod territory;
 
 use std::collections::VecDeque;
 
 use crate::world::{
-    Action, DetailReq, Drone, DronePosition, EnvironmentInfo, NextActions, PatchInfo, Position,
-    WorldView, find_drone,
+    Action, Altitude, DetailReq, Drone, DronePosition, DroneStatus, EnvironmentInfo, NextActions,
+    PatchInfo, Position, WorldView, find_drone,
 };
 
 use super::mstc::low_sweep;
@@ -192,6 +193,9 @@ struct Plan {
     team: (u64, u64),
     /// Ground distances between cells, cached for the tours.
     distance: GroundDistance,
+    /// How many drones were live when the Close cells left were last shared out among them
+    /// ([`team_tours`]); 0 before.
+    shared: usize,
 }
 
 /// The `online` policy (see the module documentation).
@@ -258,6 +262,7 @@ impl Plan {
             agents,
             team: (0, 0),
             distance: GroundDistance::new(),
+            shared: 0,
         };
         // Drones absent from the first view (a persistent run's earlier failures) leave
         // their pieces to the others.
@@ -311,6 +316,64 @@ impl Plan {
         (0..self.agents.len())
             .filter(|&h| h != f && self.agents[h].alive)
             .min_by_key(|&h| octile(self.work_end(h, view), near))
+    }
+
+    /// Once every live drone has scanned its rows, shares the Close cells left out among
+    /// them afresh so that their tours end together ([`team_tours`]); again after a failure.
+    /// `issued` holds the commands given so far at this step.
+    fn share_tours(&mut self, view: &WorldView<'_>, issued: &NextActions) {
+        let live = self.agents.iter().filter(|a| a.alive).count();
+        if live == self.shared
+            || !self
+                .agents
+                .iter()
+                .all(|a| !a.alive || (a.rows.is_empty() && a.current.is_none()))
+        {
+            return;
+        }
+        self.shared = live;
+        let info = view.info;
+        let mut owners = Vec::new();
+        let mut parts = Vec::new();
+        for (k, agent) in self.agents.iter_mut().enumerate() {
+            let drone = Drone(k as u32 + 1);
+            let Some(i) = find_drone(view.ensemble, drone).filter(|_| agent.alive) else {
+                continue;
+            };
+            let status = view.ensemble[i].1;
+            let at = status.position();
+            // Where and when the drone is next free: after the action it is carrying out
+            // or was just given.
+            let (free, busy) = match (issued.iter().find(|(d, _)| *d == drone), status) {
+                (Some(&(_, a)), _) => (a.destination(at), a.duration()),
+                (None, DroneStatus::Acting(a, ..) | DroneStatus::Assigned(a, _)) => {
+                    (a.destination(at), status.steps_remaining())
+                }
+                (None, DroneStatus::Unassigned(_)) => (at, 0),
+            };
+            // A Low drone covers the cell it is moving onto when it arrives.
+            let arriving = (free.altitude == Altitude::Low).then_some(free.ground);
+            agent.close.retain(|&c| {
+                Some(c) != arriving && !info.get(c).is_some_and(PatchInfo::is_fully_observed)
+            });
+            parts.push(team_tours::Part {
+                start: free.ground,
+                // A High drone descends before it covers its first cell.
+                ready: u64::from(busy)
+                    + if free.altitude == Altitude::High {
+                        10
+                    } else {
+                        0
+                    },
+                path: agent.close.drain(..).collect(),
+            });
+            owners.push(k);
+        }
+        team_tours::balance(info.footprint(), &mut self.distance, &mut parts);
+        for (k, part) in owners.into_iter().zip(parts) {
+            self.agents[k].close = part.path.into();
+            self.agents[k].toured = true;
+        }
     }
 
     /// Where agent `h` will be when its rows are done: its last row, or where it is now.
@@ -636,9 +699,12 @@ impl Policy for OnlinePolicy {
             if k >= plan.agents.len() {
                 continue;
             }
+            plan.share_tours(view, &actions);
             if let Some(action) = plan.decide(k, at, view, &params, &strategy) {
                 actions.push((drone, action));
             }
+            // The drone may just have finished the team's last row.
+            plan.share_tours(view, &actions);
         }
         actions
     }
