@@ -124,6 +124,87 @@ pub fn improve_open_tour(
         .collect();
 }
 
+/// [`improve_open_tour`], then iterated local search
+/// (<https://en.wikipedia.org/wiki/Iterated_local_search>): `kicks` times, a double-bridge
+/// move (two adjacent runs of the tour trade places, which 2-opt and Or-opt cannot undo;
+/// runs of up to [`KICK_SPAN`] cells, every other time of any length), the local search
+/// again from the cells whose edges changed only, and the result kept when the tour got no
+/// longer. A kick costs only the area it touches, not a pass over the whole tour, so
+/// hundreds stay cheap; the kicks are drawn from a fixed pseudo-random sequence started at
+/// `seed`: the same tour every run.
+///
+/// ```
+/// use oprc::planning::{iterated_open_tour, octile};
+/// let mut tour = vec![(0, 0), (3, 0), (1, 0), (4, 0), (2, 0), (5, 0), (6, 0), (7, 0), (8, 0)];
+/// iterated_open_tour(&mut tour, &mut |a, b| octile(a, b), 50, 1);
+/// assert_eq!(tour, vec![(0, 0), (1, 0), (2, 0), (3, 0), (4, 0), (5, 0), (6, 0), (7, 0), (8, 0)]);
+/// ```
+pub fn iterated_open_tour(
+    tour: &mut Vec<Position>,
+    dist: &mut impl FnMut(Position, Position) -> Time,
+    kicks: usize,
+    seed: u64,
+) {
+    if tour.len() < 3 {
+        return;
+    }
+    let mut search = LocalSearch::new(tour.clone(), dist);
+    search.run();
+    let n = search.tour.len();
+    if n >= 4 {
+        let mut length = search.length();
+        // An LCG (Knuth's MMIX constants).
+        let mut state = seed;
+        let mut next = |m: usize| {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (state >> 33) as usize % m
+        };
+        for kick in 0..kicks {
+            // Every other kick trades runs of any length, for the tour's coarse shape.
+            let span = if kick % 2 == 1 { n } else { KICK_SPAN };
+            // tour[a..b] and tour[b..c] trade places; the first cell stays first.
+            let a = 1 + next(n - 2);
+            let b = a + 1 + next(span.min(n - 1 - a));
+            if b >= n {
+                continue;
+            }
+            let c = b + 1 + next(span.min(n - b));
+            let saved = (search.tour.clone(), search.at.clone());
+            let mut kicked = search.tour[..a].to_vec();
+            kicked.extend_from_slice(&search.tour[b..c]);
+            kicked.extend_from_slice(&search.tour[a..b]);
+            kicked.extend_from_slice(&search.tour[c..]);
+            search.tour = kicked;
+            for (i, &id) in search.tour.iter().enumerate() {
+                search.at[id as usize] = i as u32;
+            }
+            let mut ends = vec![search.tour[a - 1]];
+            for i in [a, a + c - b - 1, a + c - b, c - 1] {
+                ends.push(search.tour[i]);
+            }
+            ends.extend(search.tour.get(c).copied());
+            search.wake(&ends);
+            search.run();
+            let kicked_length = search.length();
+            if kicked_length <= length {
+                length = kicked_length;
+            } else {
+                (search.tour, search.at) = saved;
+            }
+        }
+    }
+    *tour = search
+        .tour
+        .iter()
+        .map(|&id| search.cells[id as usize])
+        .collect();
+}
+
+/// The longest run a local kick of [`iterated_open_tour`] moves.
+const KICK_SPAN: usize = 8;
+
 /// A hasher for the memo's integer keys (the Fx multiply-rotate), much cheaper than SipHash;
 /// keys are not attacker-chosen.
 #[derive(Default)]
@@ -191,6 +272,15 @@ impl<'d, D: FnMut(Position, Position) -> Time> LocalSearch<'d, D> {
         let t = i64::try_from(t).unwrap_or(i64::MAX / 4).min(i64::MAX / 4);
         self.memo.insert(key, t);
         t
+    }
+
+    /// The length of the tour as it stands.
+    fn length(&mut self) -> i64 {
+        let mut sum = 0;
+        for i in 1..self.tour.len() {
+            sum += self.d(self.tour[i - 1], self.tour[i]);
+        }
+        sum
     }
 
     fn wake(&mut self, ids: &[u32]) {

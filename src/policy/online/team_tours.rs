@@ -11,7 +11,8 @@
 //! another, next to one of the run's nearest cells or at the route's end, while that ends the
 //! work sooner; after each move, the two routes are shortened by 2-opt and Or-opt.
 
-use crate::planning::{GroundDistance, improve_open_tour, octile};
+use super::close_tour::SEED;
+use crate::planning::{GroundDistance, improve_open_tour, iterated_open_tour, octile};
 use crate::world::{Footprint, Position, Time};
 
 /// One drone's part of the team's tours.
@@ -30,6 +31,9 @@ const MAX_RUN: usize = 12;
 
 /// How many nearest cells of a run's ends are tried as its new neighbours.
 const NEAR: usize = 10;
+
+/// Kicks of iterated local search for each route once the split settles.
+const KICKS: usize = 250;
 
 /// At most this many moves, so one split stays cheap.
 const MAX_MOVES: usize = 400;
@@ -128,27 +132,36 @@ pub(super) fn balance(footprint: &Footprint, distance: &mut GroundDistance, part
         .collect();
     // Where each cell is: its route and its index there.
     let mut owner = vec![(usize::MAX, 0usize); n];
-    for _ in 0..MAX_MOVES {
-        for (b, route) in routes.iter().enumerate() {
-            for (k, &c) in route.path.iter().enumerate() {
-                owner[c as usize] = (b, k);
+    for round in 0..2 {
+        for _ in 0..MAX_MOVES {
+            for (b, route) in routes.iter().enumerate() {
+                for (k, &c) in route.path.iter().enumerate() {
+                    owner[c as usize] = (b, k);
+                }
+            }
+            let Some(a) = (0..routes.len()).max_by_key(|&a| (finish[a], std::cmp::Reverse(a)))
+            else {
+                break;
+            };
+            let Some(m) = best_move(&routes, a, &finish, &near, &owner, &mut table) else {
+                break;
+            };
+            let mut run: Vec<u32> = routes[a].path.drain(m.from..m.from + m.len).collect();
+            if m.reversed {
+                run.reverse();
+            }
+            let b = m.to_route;
+            routes[b].path.splice(m.to_index..m.to_index, run);
+            for k in [a, b] {
+                polish(&mut routes[k], &mut table);
+                finish[k] = routes[k].ready + length(&routes[k], &mut table);
             }
         }
-        let Some(a) = (0..routes.len()).max_by_key(|&a| (finish[a], std::cmp::Reverse(a))) else {
-            break;
-        };
-        let Some(m) = best_move(&routes, a, &finish, &near, &owner, &mut table) else {
-            break;
-        };
-        let mut run: Vec<u32> = routes[a].path.drain(m.from..m.from + m.len).collect();
-        if m.reversed {
-            run.reverse();
-        }
-        let b = m.to_route;
-        routes[b].path.splice(m.to_index..m.to_index, run);
-        for k in [a, b] {
-            polish(&mut routes[k], &mut table);
-            finish[k] = routes[k].ready + length(&routes[k], &mut table);
+        if round == 0 {
+            for (k, route) in routes.iter_mut().enumerate() {
+                polish_kicked(route, &mut table, KICKS);
+                finish[k] = route.ready + length(route, &mut table);
+            }
         }
     }
     for (part, route) in parts.iter_mut().zip(&routes) {
@@ -275,6 +288,11 @@ fn best_move(
 
 /// Shortens `route` by 2-opt and Or-opt, its start fixed.
 fn polish(route: &mut Route, table: &mut Table<'_>) {
+    polish_kicked(route, table, 0);
+}
+
+/// [`polish`], then `kicks` rounds of iterated local search ([`iterated_open_tour`]).
+fn polish_kicked(route: &mut Route, table: &mut Table<'_>, kicks: usize) {
     if route.path.len() < 2 {
         return;
     }
@@ -288,10 +306,15 @@ fn polish(route: &mut Route, table: &mut Table<'_>) {
             .filter(|&&c| c != route.start)
             .map(|&c| table.points[c as usize]),
     );
-    improve_open_tour(&mut tour, &mut |p, q| {
+    let mut d = |p, q| {
         let (i, j) = (table.id(p), table.id(q));
         table.d(i, j) as Time
-    });
+    };
+    if kicks == 0 {
+        improve_open_tour(&mut tour, &mut d);
+    } else {
+        iterated_open_tour(&mut tour, &mut d, kicks, SEED);
+    }
     let mut path: Vec<u32> = tour.iter().map(|&p| table.id(p)).collect();
     if !lead {
         path.remove(0);
