@@ -81,10 +81,12 @@ struct Route {
 }
 
 /// Shares the cells of `parts` out among them again so that the latest `ready` plus route
-/// time is as small as the local search finds; every cell stays in exactly one part.
+/// time is as small as the local search finds; every cell stays in exactly one part. A
+/// single part's route is only shortened (a lone drone's last tour gets the kicks too:
+/// 1 drone on the nominal maps 10241.0 -> 10197.4).
 pub(super) fn balance(footprint: &Footprint, distance: &mut GroundDistance, parts: &mut [Part]) {
     let cells: Vec<Position> = parts.iter().flat_map(|p| p.path.iter().copied()).collect();
-    if parts.len() < 2 || cells.is_empty() {
+    if cells.is_empty() {
         return;
     }
     let mut points: Vec<Position> = cells
