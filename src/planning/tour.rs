@@ -1,7 +1,8 @@
 //! Short open tours through a set of cells from a fixed first cell: the
 //! [nearest neighbour](https://en.wikipedia.org/wiki/Nearest_neighbour_algorithm) tour over
 //! exact ground distances, then local search with [2-opt](https://en.wikipedia.org/wiki/2-opt)
-//! and Or-opt (moving a run of up to three cells elsewhere) over each cell's nearest cells.
+//! and Or-opt (moving a run of up to three cells elsewhere) over each cell's nearest cells,
+//! and iterated local search on top ([`iterated_open_tour`]).
 
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashMap, VecDeque};
@@ -127,7 +128,7 @@ pub fn improve_open_tour(
 /// [`improve_open_tour`], then iterated local search
 /// (<https://en.wikipedia.org/wiki/Iterated_local_search>): `kicks` times, a double-bridge
 /// move (two adjacent runs of the tour trade places, which 2-opt and Or-opt cannot undo;
-/// runs of up to [`KICK_SPAN`] cells, every other time of any length), the local search
+/// runs of up to eight cells, every other time of any length), the local search
 /// again from the cells whose edges changed only, and the result kept when the tour got no
 /// longer. A kick costs only the area it touches, not a pass over the whole tour, so
 /// hundreds stay cheap; the kicks are drawn from a fixed pseudo-random sequence started at

@@ -131,7 +131,7 @@ const ENTRIES: &[PolicyEntry] = &[
     },
     PolicyEntry {
         name: "online",
-        summary: "re-plans as it learns: a dense map goes to one Low spanning-tree sweep, any other to balanced (diagonal) lane territories, scanned High or swept Low per region by the Close density seen, lone Close cells covered on the spot, the rest by short Close tours; work of failed and idle drones rebalanced",
+        summary: "re-plans as it learns: a dense map goes to one Low spanning-tree sweep, any other to balanced (diagonal) lane territories, scanned High or swept Low per region by the Close density seen, lone Close cells covered on the spot, the rest by short Close tours shared out afresh when the scan ends; work of failed and idle drones rebalanced",
         params: &[
             ParamDoc {
                 name: "close_percent",

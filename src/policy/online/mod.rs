@@ -20,7 +20,11 @@
 //!   covers those within 3 cells (it would come back for them at the end: on the dense maps
 //!   those trips were most of the moves that covered nothing); it covers the rest at the end
 //!   with a short tour ([`close_tour`]: nearest neighbour, 2-opt and Or-opt over exact
-//!   ground distances, then a few double-bridge kicks).
+//!   ground distances, then double-bridge kicks). Once every drone has scanned its rows, the
+//!   Close cells left are shared out afresh among the drones from where each will be free,
+//!   so that their tours end together ([`team_tours`]): the drones end their scans at
+//!   different times, and before, the first to finish its tour flew across the map to steal
+//!   the tail of another's.
 //! - On a sparse map (under 14 % of the cells the team has seen Close), a drone about to scan
 //!   its next row High first covers, on the spot, a small group of Close cells it is passing
 //!   that no other Classified cell lies near ([`isolated`]): the tour's detour to a lone
@@ -43,13 +47,13 @@
 //!
 //! | drones | dropout 0 (seed 0) | dropout 0.0005 (seeds 0..8) |
 //! |---|---|---|
-//! | 1 | 10234, 1.65 | 10234, 1.65 (no failure can happen) |
-//! | 3 | 3673, 1.82 | 6465, 3.06 |
-//! | 8 | 1655, 1.99 | 1822, 2.15 |
+//! | 1 | 10197, 1.64 | 10197, 1.64 (no failure can happen) |
+//! | 3 | 3616, 1.78 | 6420, 3.04 |
+//! | 8 | 1616, 1.94 | 1786, 2.10 |
 //!
-//! Every run completes. With 3 drones the ratio is 2.27 on the 37 scattered sparse maps
-//! (Bernoulli, about 20 % Close; mean 4060), 1.83 on the 33 clustered ones (under 16 % Close,
-//! a few small clusters far apart; mean 2234) and 1.22 on the 29 dense ones (mean 4818, swept
+//! Every run completes. With 3 drones the ratio is 2.19 on the 37 scattered sparse maps
+//! (Bernoulli, about 20 % Close; mean 3918), 1.82 on the 33 clustered ones (under 16 % Close,
+//! a few small clusters far apart; mean 2219) and 1.22 on the 29 dense ones (mean 4818, swept
 //! by the tree; `mstc` 4773: the 8 dense maps with a Far start pay for their first High
 //! moves). Step by step (3 drones, mean, ratio): 3941.6, 1.98 -> 3839.8, 1.95
 //! (the dense hand-over) -> bound with Ascend prices, 1.94 -> 3796.2, 1.91 (lone groups on the
@@ -58,7 +62,19 @@
 //! at 14 %; [`isolated`]) -> 3698.6, 1.83 (cells the tour would detour for, [`detour`]) ->
 //! 3693.6, 1.83 (32 tour kicks instead of 8, [`close_tour`]) -> 3673.4, 1.82 (a High row's
 //! sight chosen with the way on to the next row counted, [`territory`]; alone it took 3730.1
-//! to 3712.8, nearly all on the clustered maps). The three Close steps together,
+//! to 3712.8, nearly all on the clustered maps) -> 3630.6, 1.79 (the Close cells left shared
+//! out when the scan ends, [`team_tours`]; the scattered maps 4060.1 -> 3956.9, 1 drone
+//! unchanged, 8 drones 1654.9 -> 1617.2, dropout 0.0005 with 3 drones 6465.4 -> 6453.2) ->
+//! 3615.6, 1.78 (kicks that search only around what they touch, [`close_tour`], 100 for a
+//! drone's own tour, 250 for each shared one: the scattered maps 3918.2, 2.19; 1 drone
+//! 10197.4, 8 drones 1615.6; and the batch's CPU time below what 32 full kicks took).
+//! Measured on the scattered maps before the shared tours, from a log of every action
+//! (3 drones): 41 % of the drones' time went to their own tours (17.7 steps per Close
+//! cell, 7.8 of them moves over covered cells), 3.4 % to tours stolen from others (1.5 per
+//! Close cell, half of it the flight to the stolen tail) and 1.7 % to flights to the nearest
+//! uncovered cell at the end; each own tour was within 1.6 % of what 8 × 500 kicks from its
+//! start find. With them, no tour is stolen, the flights at the end take 0.5 % and the shared
+//! tours' planned ends are the drones' actual ones. The three Close steps together,
 //! 1 drone 10354.7 -> 10293.1, 8 drones 1678.4 -> 1658.9, dropout 0.0005 with 3 drones
 //! 6552.8 -> 6496.0 and with 8 1852.9 -> 1830.2 (`/tmp/o2eval.sh`-style batches: `oprc batch
 //! … --policy online --drones N [--dropout 0.0005 --seeds 0..8]`). Not paid with diagonal

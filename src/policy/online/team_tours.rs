@@ -9,7 +9,24 @@
 //! routes from where each drone will be free): starting from each drone's own tour, it
 //! moves a run of consecutive cells off the drone that finishes last into the route of
 //! another, next to one of the run's nearest cells or at the route's end, while that ends the
-//! work sooner; after each move, the two routes are shortened by 2-opt and Or-opt.
+//! work sooner; after each move, the two routes are shortened by 2-opt and Or-opt. Once no
+//! move pays, each route gets [`KICKS`] kicks of iterated local search
+//! ([`crate::planning::iterated_open_tour`]) and the moves are tried again.
+//!
+//! The split is planned once, when the last drone's scan ends (again after a failure); a
+//! drone's work then ends when the plan says (on the nominal maps with 3 drones, the later
+//! planned end and the coverage time agree to the step on the maps looked at), and a drone
+//! that still runs out of work steals as before ([`super::rebalance`]).
+//!
+//! Measured on the 99 valid nominal maps, mean coverage time (scattered maps in brackets):
+//! 3 drones 3673.4 (4060.1) -> 3630.6 (3956.9), 8 drones 1654.9 -> 1617.2, 3 drones with
+//! dropout 0.0005 (seeds 0..8) 6465.4 -> 6453.2; 1 drone unchanged until the lone route got
+//! the kicks too (10241.0 -> 10197.4). The kicks once the split settles: 0, 200, 500, 1000
+//! and 2000 give 3633.5, 3624.2, 3623.1, 3621.3 and 3620.3 with local kicks only, each 1000
+//! costing about 0.9 s of CPU over the batch; with every other kick of any length, 250 give
+//! 3615.6. Moving runs of up to 20 cells next to 16 nearest cells instead of 12 and 10, 3615.0;
+//! also inserting at the head of every other route, 3616.7; building each route afresh (nearest
+//! neighbour and kicks) when that is shorter, 3620.3 against 3623.1 for 0.5 s of CPU.
 
 use super::close_tour::SEED;
 use crate::planning::{GroundDistance, improve_open_tour, iterated_open_tour, octile};
@@ -333,4 +350,41 @@ fn length(route: &Route, table: &mut Table<'_>) -> i64 {
         here = c;
     }
     sum
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::formats::env_file::parse;
+
+    #[test]
+    fn a_drone_left_without_cells_takes_the_far_end_of_anothers_route() {
+        let row = "L".repeat(30);
+        let env = parse(&[row.as_str(); 5].join("\n")).unwrap();
+        let cells: Vec<Position> = (1..=20).map(|x| (x, 2)).collect();
+        let mut parts = vec![
+            Part {
+                start: (0, 2),
+                ready: 0,
+                path: cells.clone(),
+            },
+            Part {
+                start: (22, 2),
+                ready: 30,
+                path: Vec::new(),
+            },
+        ];
+        let mut distance = GroundDistance::new();
+        balance(env.footprint(), &mut distance, &mut parts);
+        // 200 steps for the first drone alone; split after x = 12, both finish at 120 (the
+        // second: 30 ready, 20 to x = 20, 70 on to x = 13).
+        let mut all: Vec<Position> = parts.iter().flat_map(|p| p.path.clone()).collect();
+        all.sort_unstable();
+        assert_eq!(all, cells);
+        assert_eq!(parts[0].path, (1..=12).map(|x| (x, 2)).collect::<Vec<_>>());
+        assert_eq!(
+            parts[1].path,
+            (13..=20).rev().map(|x| (x, 2)).collect::<Vec<_>>()
+        );
+    }
 }
