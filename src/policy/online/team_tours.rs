@@ -26,7 +26,9 @@
 //! costing about 0.9 s of CPU over the batch; with every other kick of any length, 250 give
 //! 3615.6. Moving runs of up to 20 cells next to 16 nearest cells instead of 12 and 10, 3615.0;
 //! also inserting at the head of every other route, 3616.7; building each route afresh (nearest
-//! neighbour and kicks) when that is shorter, 3620.3 against 3623.1 for 0.5 s of CPU.
+//! neighbour and kicks) when that is shorter, 3620.3 against 3623.1 for 0.5 s of CPU; once no
+//! move off the latest route pays, moves between any two routes that shorten the total
+//! without passing the latest finish, 3612.9 against 3615.6 for 0.6 s of CPU.
 
 use super::close_tour::SEED;
 use crate::planning::{GroundDistance, improve_open_tour, iterated_open_tour, octile};
