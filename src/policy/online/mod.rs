@@ -22,7 +22,11 @@
 //!   covers those within 3 cells (it would come back for them at the end: on the dense maps
 //!   those trips were most of the moves that covered nothing); it covers the rest at the end
 //!   with a short tour ([`close_tour`]: nearest neighbour, 2-opt and Or-opt over exact
-//!   ground distances, then a few double-bridge kicks).
+//!   ground distances, then double-bridge kicks). Once every drone has scanned its rows, the
+//!   Close cells left are shared out afresh among the drones from where each will be free,
+//!   so that their tours end together ([`team_tours`]): the drones end their scans at
+//!   different times, and before, the first to finish its tour flew across the map to steal
+//!   the tail of another's.
 //! - On a sparse map (under 14 % of the cells the team has seen Close), a drone about to scan
 //!   its next row High first covers, on the spot, a small group of Close cells it is passing
 //!   that no other Classified cell lies near ([`isolated`]): the tour's detour to a lone
@@ -45,15 +49,16 @@
 //!
 //! | drones | dropout 0 (seed 0) | dropout 0.0005 (seeds 0..8) |
 //! |---|---|---|
-//! | 1 | 10215, 1.65 | 10215, 1.65 (no failure can happen) |
-//! | 3 | 3663, 1.81 | 6443, 3.06 |
-//! | 8 | 1648, 1.99 | 1816, 2.15 |
+//! | 1 | 10178, 1.64 | 10178, 1.64 (no failure can happen) |
+//! | 3 | 3605, 1.78 | 6398, 3.03 |
+//! | 8 | 1609, 1.93 | 1780, 2.10 |
 //!
-//! Every run completes. With 3 drones the ratio is 2.27 on the 37 scattered sparse maps
-//! (Bernoulli, about 20 % Close; mean 4060), 1.83 on the 33 clustered ones (under 16 % Close,
-//! a few small clusters far apart; mean 2234) and 1.21 on the 29 dense ones (mean 4782, swept
+//! Every run completes. With 3 drones the ratio is 2.19 on the 37 scattered sparse maps
+//! (Bernoulli, about 20 % Close; mean 3918), 1.82 on the 33 clustered ones (under 16 % Close,
+//! a few small clusters far apart; mean 2219) and 1.21 on the 29 dense ones (mean 4782, swept
 //! by the tree; `mstc` 4773: the 10 dense maps with a Far start pay for their first moves on
-//! the lanes, 4803 against 4777, where waiting for the 30-cell sample cost 4909). Step by step (3 drones, mean, ratio): 3941.6, 1.98 -> 3839.8, 1.95
+//! the lanes, 4803 against 4777, where waiting for the 30-cell sample cost 4909). Step by
+//! step (3 drones, mean, ratio): 3941.6, 1.98 -> 3839.8, 1.95
 //! (the dense hand-over) -> bound with Ascend prices, 1.94 -> 3796.2, 1.91 (lone groups on the
 //! spot) and 3764.9, 1.91 (diagonal lanes), each alone -> 3730.1, 1.86 both -> 3715.8, 1.85
 //! (the lone groups re-tuned for diagonal lanes: looked for within 2, at most 6 cells, gated
@@ -63,9 +68,22 @@
 //! to 3712.8, nearly all on the clustered maps) -> 3663.7, 1.81 (a Far start turns to the
 //! tree once its first known cells look dense, [`dense`]; the sparse maps unchanged, the
 //! dense ones with a Far start 4909.2 -> 4813.4) -> 3662.6, 1.81 (that tree planned from
-//! where the drones are: 4802.8; `mstc::low_sweep_from`). Both together, 1 drone 10233.6 ->
+//! where the drones are: 4802.8; `mstc::low_sweep_from`; both together, 1 drone 10233.6 ->
 //! 10214.6, 8 drones 1654.9 -> 1648.2, dropout 0.0005 with 3 drones 6465.4 -> 6443.1 and
-//! with 8 1822.0 -> 1815.5. The three Close steps together,
+//! with 8 1822.0 -> 1815.5) -> 3604.8, 1.78 (the Close cells left shared out when the scan
+//! ends, [`team_tours`], and kicks that search only around what they touch, [`close_tour`],
+//! 100 for a drone's own tour, 250 for each shared one; measured alone, before the dense
+//! steps: 3673.4 -> 3630.6 -> 3615.6, the scattered maps 4060.1 -> 3956.9 -> 3918.2; with
+//! the dense steps, 1 drone 10214.6 -> 10178.4, 8 drones 1648.2 -> 1608.9, dropout 0.0005
+//! with 3 drones 6443.1 -> 6397.9 and with 8 1815.5 -> 1779.6).
+//! Measured on the scattered maps before the shared tours, from a log of every action
+//! (3 drones): 41 % of the drones' time went to their own tours (17.7 steps per Close
+//! cell, 7.8 of them moves over covered cells), 3.4 % to tours stolen from others (1.5 per
+//! Close cell, half of it the flight to the stolen tail) and 1.7 % to flights to the nearest
+//! uncovered cell at the end; each own tour was within 1.6 % of what 8 × 500 kicks from its
+//! start find. With them, no tour is stolen, the flights at the end take 0.5 % and the shared
+//! tours' planned ends are the drones' actual ones. The three Close steps of the third
+//! session together (lone groups, detour cells, 32 kicks),
 //! 1 drone 10354.7 -> 10293.1, 8 drones 1678.4 -> 1658.9, dropout 0.0005 with 3 drones
 //! 6552.8 -> 6496.0 and with 8 1852.9 -> 1830.2 (`/tmp/o2eval.sh`-style batches: `oprc batch
 //! … --policy online --drones N [--dropout 0.0005 --seeds 0..8]`). Not paid with diagonal
@@ -105,13 +123,14 @@ mod motion;
 mod order;
 mod rebalance;
 mod strategy;
+mod team_tours;
 mod territory;
 
 use std::collections::VecDeque;
 
 use crate::world::{
-    Action, DetailReq, Drone, DronePosition, EnvironmentInfo, NextActions, PatchInfo, Position,
-    WorldView, find_drone,
+    Action, Altitude, DetailReq, Drone, DronePosition, DroneStatus, EnvironmentInfo, NextActions,
+    PatchInfo, Position, WorldView, find_drone,
 };
 
 use super::mstc::low_sweep_from;
@@ -199,6 +218,9 @@ struct Plan {
     team: (u64, u64),
     /// Ground distances between cells, cached for the tours.
     distance: GroundDistance,
+    /// How many drones were live when the Close cells left were last shared out among them
+    /// ([`team_tours`]); 0 before.
+    shared: usize,
 }
 
 /// The `online` policy (see the module documentation).
@@ -266,6 +288,7 @@ impl Plan {
             agents,
             team: (0, 0),
             distance: GroundDistance::new(),
+            shared: 0,
         };
         // Drones absent from the first view (a persistent run's earlier failures) leave
         // their pieces to the others.
@@ -319,6 +342,64 @@ impl Plan {
         (0..self.agents.len())
             .filter(|&h| h != f && self.agents[h].alive)
             .min_by_key(|&h| octile(self.work_end(h, view), near))
+    }
+
+    /// Once every live drone has scanned its rows, shares the Close cells left out among
+    /// them afresh so that their tours end together ([`team_tours`]); again after a failure.
+    /// `issued` holds the commands given so far at this step.
+    fn share_tours(&mut self, view: &WorldView<'_>, issued: &NextActions) {
+        let live = self.agents.iter().filter(|a| a.alive).count();
+        if live == self.shared
+            || !self
+                .agents
+                .iter()
+                .all(|a| !a.alive || (a.rows.is_empty() && a.current.is_none()))
+        {
+            return;
+        }
+        self.shared = live;
+        let info = view.info;
+        let mut owners = Vec::new();
+        let mut parts = Vec::new();
+        for (k, agent) in self.agents.iter_mut().enumerate() {
+            let drone = Drone(k as u32 + 1);
+            let Some(i) = find_drone(view.ensemble, drone).filter(|_| agent.alive) else {
+                continue;
+            };
+            let status = view.ensemble[i].1;
+            let at = status.position();
+            // Where and when the drone is next free: after the action it is carrying out
+            // or was just given.
+            let (free, busy) = match (issued.iter().find(|(d, _)| *d == drone), status) {
+                (Some(&(_, a)), _) => (a.destination(at), a.duration()),
+                (None, DroneStatus::Acting(a, ..) | DroneStatus::Assigned(a, _)) => {
+                    (a.destination(at), status.steps_remaining())
+                }
+                (None, DroneStatus::Unassigned(_)) => (at, 0),
+            };
+            // A Low drone covers the cell it is moving onto when it arrives.
+            let arriving = (free.altitude == Altitude::Low).then_some(free.ground);
+            agent.close.retain(|&c| {
+                Some(c) != arriving && !info.get(c).is_some_and(PatchInfo::is_fully_observed)
+            });
+            parts.push(team_tours::Part {
+                start: free.ground,
+                // A High drone descends before it covers its first cell.
+                ready: u64::from(busy)
+                    + if free.altitude == Altitude::High {
+                        10
+                    } else {
+                        0
+                    },
+                path: agent.close.drain(..).collect(),
+            });
+            owners.push(k);
+        }
+        team_tours::balance(info.footprint(), &mut self.distance, &mut parts);
+        for (k, part) in owners.into_iter().zip(parts) {
+            self.agents[k].close = part.path.into();
+            self.agents[k].toured = true;
+        }
     }
 
     /// Where agent `h` will be when its rows are done: its last row, or where it is now.
@@ -652,9 +733,12 @@ impl Policy for OnlinePolicy {
             if k >= plan.agents.len() {
                 continue;
             }
+            plan.share_tours(view, &actions);
             if let Some(action) = plan.decide(k, at, view, &params, &strategy) {
                 actions.push((drone, action));
             }
+            // The drone may just have finished the team's last row.
+            plan.share_tours(view, &actions);
         }
         actions
     }
