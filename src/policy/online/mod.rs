@@ -43,13 +43,13 @@
 //!
 //! | drones | dropout 0 (seed 0) | dropout 0.0005 (seeds 0..8) |
 //! |---|---|---|
-//! | 1 | 10234, 1.65 | 10234, 1.65 (no failure can happen) |
-//! | 3 | 3673, 1.82 | 6465, 3.06 |
-//! | 8 | 1655, 1.99 | 1822, 2.15 |
+//! | 1 | 10137, 1.63 | 10137, 1.63 (no failure can happen) |
+//! | 3 | 3641, 1.80 | 6407, 3.03 |
+//! | 8 | 1628, 1.95 | 1797, 2.12 |
 //!
-//! Every run completes. With 3 drones the ratio is 2.27 on the 37 scattered sparse maps
-//! (Bernoulli, about 20 % Close; mean 4060), 1.83 on the 33 clustered ones (under 16 % Close,
-//! a few small clusters far apart; mean 2234) and 1.22 on the 29 dense ones (mean 4818, swept
+//! Every run completes. With 3 drones the ratio is 2.21 on the 37 scattered sparse maps
+//! (Bernoulli, about 20 % Close; mean 3962), 1.84 on the 33 clustered ones (under 16 % Close,
+//! a few small clusters far apart; mean 2245) and 1.22 on the 29 dense ones (mean 4822, swept
 //! by the tree; `mstc` 4773: the 8 dense maps with a Far start pay for their first High
 //! moves). Step by step (3 drones, mean, ratio): 3941.6, 1.98 -> 3839.8, 1.95
 //! (the dense hand-over) -> bound with Ascend prices, 1.94 -> 3796.2, 1.91 (lone groups on the
@@ -58,7 +58,13 @@
 //! at 14 %; [`isolated`]) -> 3698.6, 1.83 (cells the tour would detour for, [`detour`]) ->
 //! 3693.6, 1.83 (32 tour kicks instead of 8, [`close_tour`]) -> 3673.4, 1.82 (a High row's
 //! sight chosen with the way on to the next row counted, [`territory`]; alone it took 3730.1
-//! to 3712.8, nearly all on the clustered maps). The three Close steps together,
+//! to 3712.8, nearly all on the clustered maps) -> 3641.4, 1.797 (rows ordered by ground
+//! travel, not octile distance: a ragged border's notches had drones flying around them
+//! seeing nothing, [`ground`]; and a High row's sight chosen with the drone's next 8 rows
+//! counted, so one that also sees the next rows wins; scattered maps 4060 -> 3962, clustered
+//! 2234 -> 2245, dense 4818 -> 4822; 1 drone 10233.6 -> 10136.9, 8 drones 1654.9 -> 1627.5,
+//! dropout 0.0005 with 3 drones 6465.4 -> 6407.4 and with 8 1822.0 -> 1796.7; steps by
+//! part in [`ground`]). The three Close steps together,
 //! 1 drone 10354.7 -> 10293.1, 8 drones 1678.4 -> 1658.9, dropout 0.0005 with 3 drones
 //! 6552.8 -> 6496.0 and with 8 1852.9 -> 1830.2 (`/tmp/o2eval.sh`-style batches: `oprc batch
 //! … --policy online --drones N [--dropout 0.0005 --seeds 0..8]`). Not paid with diagonal
@@ -93,6 +99,7 @@
 mod close_tour;
 mod dense;
 mod detour;
+mod ground;
 mod isolated;
 mod motion;
 mod order;
@@ -112,6 +119,7 @@ use super::tour_follower::TourFollower;
 use super::{Annotation, PersistentPolicy, Policy};
 use crate::planning::{GroundDistance, octile};
 use close_tour::short_tour;
+use ground::Ground;
 use motion::Motion;
 use order::{RUN_GAP, walk_order};
 use strategy::{DensityWindow, Mode, Strategy};
@@ -192,6 +200,8 @@ struct Plan {
     team: (u64, u64),
     /// Ground distances between cells, cached for the tours.
     distance: GroundDistance,
+    /// Ground travel estimates for ordering rows.
+    ground: Ground,
 }
 
 /// The `online` policy (see the module documentation).
@@ -234,7 +244,8 @@ impl Plan {
             .first()
             .map(|(_, s)| s.position().ground)
             .unwrap_or_else(|| footprint.default_start());
-        let (rows, ends) = territories(footprint, start, drones, params.cell_cost);
+        let ground = Ground::new(footprint);
+        let (rows, ends) = territories(footprint, start, drones, params.cell_cost, &ground);
         let mut begin = 0;
         let agents = ends
             .iter()
@@ -258,6 +269,7 @@ impl Plan {
             agents,
             team: (0, 0),
             distance: GroundDistance::new(),
+            ground,
         };
         // Drones absent from the first view (a persistent run's earlier failures) leave
         // their pieces to the others.
@@ -339,8 +351,13 @@ impl Plan {
                 let row = &self.rows[r];
                 let goal = match mode {
                     Mode::High => {
-                        let next = next_to_see(&self.rows, &agent.rows, info);
-                        high_goal(row, at, next, info)
+                        let ahead: Vec<&Row> = agent
+                            .rows
+                            .iter()
+                            .take(LOOK_AHEAD)
+                            .map(|&n| &self.rows[n])
+                            .collect();
+                        high_goal(row, at, &ahead, info)
                     }
                     Mode::Low => {
                         let next = agent.rows.front().map(|&n| self.rows[n].anchor());
@@ -385,13 +402,14 @@ impl Plan {
             // the nominal maps: 3 drones dense 5301 -> 5260, sparse 3515 -> 3507; 1 drone
             // 11078 -> 11023; 8 drones 1839 -> 1814. Reordering each piece once when it is
             // planned instead: dense 5262 but sparse 3541.
+            let ground = &self.ground;
             if agent
                 .rows
                 .front()
-                .is_some_and(|&r| octile(at.ground, self.rows[r].anchor()) > RUN_GAP)
+                .is_some_and(|&r| ground.between(at.ground, self.rows[r].anchor()) > RUN_GAP)
             {
                 let ids: Vec<usize> = agent.rows.iter().copied().collect();
-                agent.rows = walk_order(&self.rows, &ids, at.ground);
+                agent.rows = walk_order(&self.rows, &ids, at.ground, &|a, b| ground.between(a, b));
             }
             if let Some(&r) = agent.rows.front() {
                 // Before any row is seen, the drone's own cell (the start) is the only
@@ -514,37 +532,23 @@ fn piece_order(rows: &[Row], piece: std::ops::Range<usize>, start: Position) -> 
     order
 }
 
-/// Where a High drone goes after its current row: the anchor of the first of its next
-/// [`LOOK_AHEAD`] rows that still has an Unseen cell (rows seen on the way are skipped),
-/// else of its next row. (Taking the next row whatever it holds, 3 drones 3714.9 against
-/// 3712.8, 1 drone 10321.1 against 10307.2; looking through 2 or 4 rows, 3713.1 and 3712.9,
-/// through 16 the same as 8.)
-fn next_to_see(rows: &[Row], ids: &VecDeque<usize>, info: &EnvironmentInfo) -> Option<Position> {
-    ids.iter()
-        .take(LOOK_AHEAD)
-        .map(|&n| &rows[n])
-        .find(|r| {
-            r.cells
-                .iter()
-                .any(|&q| info.get(q) == Some(PatchInfo::Unseen))
-        })
-        .or_else(|| ids.front().map(|&n| &rows[n]))
-        .map(Row::anchor)
-}
-
-/// How many of its next rows [`next_to_see`] looks through.
+/// How many of its next rows a High drone's choice of sight looks through ([`high_goal`]).
+/// (With the way on to the first of them that had something Unseen, 8 gave 3 drones
+/// 3712.8 against 3714.9 for the next row whatever it held, 3713.1 and 3712.9 for 2 and 4
+/// rows, the same for 16.)
 const LOOK_AHEAD: usize = 8;
 
 /// A High position that sees every Unseen cell of `row` ([`Row::sight`]), chosen with the
-/// way on to `next` (the anchor of the drone's next row) counted: a row clipped by the
-/// border or partly seen can often be seen from a position on the way to the next one.
+/// way on through `ahead` (the drone's next rows) counted: a row clipped by the border or
+/// partly seen can often be seen from a position on the way to the next one, or from one
+/// that sees the next rows too.
 fn high_goal(
     row: &Row,
     at: DronePosition,
-    next: Option<Position>,
+    ahead: &[&Row],
     info: &EnvironmentInfo,
 ) -> Option<DronePosition> {
-    row.sight(info.footprint(), at.ground, next, |q| {
+    row.sight(info.footprint(), at.ground, ahead, |q| {
         info.get(q) == Some(PatchInfo::Unseen)
     })
     .map(DronePosition::high)

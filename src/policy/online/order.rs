@@ -5,10 +5,12 @@
 //! piece can hold runs a greedy walk left behind; walking a piece in that order, the drones
 //! of the dense nominal maps (3 drones) jumped 29408 steps between rows of their own pieces
 //! besides the flights to them.
+//!
+//! Distances are the ground travel estimates `d` of [`super::ground`] (a notch in the
+//! border can put rows whose anchors look near far apart by the ways a drone can fly).
 
 use std::collections::VecDeque;
 
-use crate::planning::octile;
 use crate::world::Position;
 
 use super::territory::Row;
@@ -19,17 +21,22 @@ pub(super) const RUN_GAP: u64 = 30;
 /// Passes of run moves (Or-opt over runs) at most; each pass that shortens nothing ends it.
 const PASSES: usize = 8;
 
-/// `ids` (rows of `rows`, in walking order) reordered for a drone at `from`: runs of rows
-/// at most [`RUN_GAP`] apart are kept in order, and the runs are chained nearest-end first
+/// `ids` (rows of `rows`, in walking order) reordered for a drone at `from`, distances by
+/// `d`: runs of rows at most [`RUN_GAP`] apart are kept in order, and the runs are chained nearest-end first
 /// from `from` and then improved by moving single runs (either way round) to wherever they
 /// shorten the jumps most; the given order, improved the same way, when that is shorter.
-pub(super) fn walk_order(rows: &[Row], ids: &[usize], from: Position) -> VecDeque<usize> {
+pub(super) fn walk_order(
+    rows: &[Row],
+    ids: &[usize],
+    from: Position,
+    d: &impl Fn(Position, Position) -> u64,
+) -> VecDeque<usize> {
     let mut runs: Vec<Vec<usize>> = Vec::new();
     for &r in ids {
         let near = runs
             .last()
             .and_then(|run| run.last())
-            .is_some_and(|&p| octile(rows[p].anchor(), rows[r].anchor()) <= RUN_GAP);
+            .is_some_and(|&p| d(rows[p].anchor(), rows[r].anchor()) <= RUN_GAP);
         match runs.last_mut() {
             Some(run) if near => run.push(r),
             _ => runs.push(vec![r]),
@@ -44,12 +51,7 @@ pub(super) fn walk_order(rows: &[Row], ids: &[usize], from: Position) -> VecDequ
         .iter()
         .enumerate()
         .filter_map(|(k, run)| run.as_ref().map(|run| (k, ends(run))))
-        .flat_map(|(k, (head, tail))| {
-            [
-                (octile(here, head), k, false),
-                (octile(here, tail), k, true),
-            ]
-        })
+        .flat_map(|(k, (head, tail))| [(d(here, head), k, false), (d(here, tail), k, true)])
         .min()
         .map(|(_, k, reverse)| (k, reverse))
     {
@@ -62,12 +64,12 @@ pub(super) fn walk_order(rows: &[Row], ids: &[usize], from: Position) -> VecDequ
         here = ends(&run).1;
         ordered.push(run);
     }
-    improve(&mut ordered, from, &ends);
+    improve(&mut ordered, from, &ends, d);
     // The order given, improved the same way, when it comes out shorter: a greedy chain
     // can be worse than the one the territories were cut from.
     let mut given = runs;
-    improve(&mut given, from, &ends);
-    if jumps(&given, from, &ends) <= jumps(&ordered, from, &ends) {
+    improve(&mut given, from, &ends, d);
+    if jumps(&given, from, &ends, d) <= jumps(&ordered, from, &ends, d) {
         ordered = given;
     }
     ordered.into_iter().flatten().collect()
@@ -78,12 +80,13 @@ fn jumps(
     runs: &[Vec<usize>],
     from: Position,
     ends: &impl Fn(&[usize]) -> (Position, Position),
+    d: &impl Fn(Position, Position) -> u64,
 ) -> u64 {
     let mut here = from;
     let mut sum = 0;
     for run in runs {
         let (head, tail) = ends(run);
-        sum += octile(here, head);
+        sum += d(here, head);
         here = tail;
     }
     sum
@@ -96,10 +99,11 @@ fn improve(
     runs: &mut Vec<Vec<usize>>,
     from: Position,
     ends: &impl Fn(&[usize]) -> (Position, Position),
+    d: &impl Fn(Position, Position) -> u64,
 ) {
     // The jump from `a` (a run's tail or the drone) to `b` (a run's head), none past the end.
     // Signed: taking a run out can lengthen the walk (its ends may bridge a gap).
-    let jump = |a: Position, b: Option<Position>| b.map_or(0, |b| octile(a, b) as i64);
+    let jump = |a: Position, b: Option<Position>| b.map_or(0, |b| d(a, b) as i64);
     for _ in 0..PASSES {
         let mut better = false;
         let mut i = 0;
@@ -145,6 +149,7 @@ fn improve(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::planning::octile;
 
     fn row(centre: Position) -> Row {
         Row {
@@ -161,10 +166,10 @@ mod tests {
             .into_iter()
             .map(row)
             .collect();
-        let order = walk_order(&rows, &[0, 1, 2, 3, 4, 5], (1, 0));
+        let order = walk_order(&rows, &[0, 1, 2, 3, 4, 5], (1, 0), &octile);
         assert_eq!(order, [0, 1, 2, 4, 5, 3]);
         // From beside the lone row it comes first, and the lane is walked from its near end.
-        let order = walk_order(&rows, &[0, 1, 2, 3, 4, 5], (10, 1));
+        let order = walk_order(&rows, &[0, 1, 2, 3, 4, 5], (10, 1), &octile);
         assert_eq!(order, [3, 0, 1, 2, 4, 5]);
     }
 }

@@ -7,7 +7,8 @@
 //! diagonal row is the L of cells such a step newly sees ([`diagonal_lanes`]). The lanes'
 //! segments are chained greedily by nearest end, then shortened by 2-opt (a stretch walked
 //! backwards) and Or-opt (a segment moved inside another, where a ragged border's nubs cost
-//! a short detour instead of a jump). The lane orientation and offset are chosen by
+//! a short detour instead of a jump), all by ground travel estimates ([`Ground`]: octile
+//! distances raised where the border is in the way). The lane orientation and offset are chosen by
 //! simulating the team's High walk ([`team_high_walk`]), which counts what the jumps between
 //! row anchors do not: short rows, rows already seen on the way, travel.
 //! Measured on the 99 valid nominal maps with 3 drones (mean coverage time): 4082 before,
@@ -52,10 +53,27 @@
 //! through 2 or 4 rows instead of 8 (3713.1, 3712.9); [`CARDINAL_MARGIN`] 0, 5 or 20 with
 //! the new sight (3720.8, 3714.9 with 8 drones 1677.9, and the same as 10); the same way
 //! on for a Low row's exit (`low_goal`: no change on any row).
+//!
+//! Ordered by octile distances, the chains put rows across a notch of the border next to
+//! each other: on the 37 scattered sparse maps (3 drones, replays), 324 flights to a row took
+//! more than 20 steps over their octile length (18580 steps, 9 % of the High moves' time;
+//! clustered maps 101 flights, 7720 steps, 6 %). Chaining, 2-opt and Or-opt by [`Ground`]
+//! instead, with the drones' own re-ordering ([`super::order`]) and a sight that counts the
+//! next 8 rows: High moves on the scattered maps 201104 -> 191182 drone-steps (4.04 -> 3.87
+//! steps per cell revealed; clustered 130964 -> 130850), 3 drones 3673.4 -> 3641.4 (see the
+//! module docs of `online` for the rest). By part (3 drones): the sight alone 3672.0; with
+//! exact (A*) ground distances in the drones' re-ordering 3659.6, also in chaining and
+//! 2-opt 3652.4 but a batch of the 99 maps twenty times slower, hence the landmark bounds;
+//! with 12 landmarks everywhere 3649.5, 16 3641.4, 24 3647.1. The old sight (the way on to
+//! the next row with something Unseen) with the ground order: 3644.1 (1 drone 10168.5
+//! against 10136.9, 8 drones 1628.7 against 1627.5). Left out: charging the team walk the
+//! detour where its straight hop leaves the footprint (3663.0).
 
 use crate::world::{Footprint, Position, block_around};
 
 use crate::planning::octile;
+
+use super::ground::Ground;
 
 /// One row of one lane, the unit of territory: up to three cells side by side across a
 /// cardinal lane, or the L of up to five cells a High drone newly sees stepping along a
@@ -88,8 +106,10 @@ impl Row {
     /// middle or the middle of a row beside it, else (a row clipped by the border, whose
     /// middles may lie outside) one of the positions around its first unseen cell; that cell
     /// itself when none sees them all. `None` when the row has nothing left to see. Of
-    /// these, the one nearest to `at`, counting the way on to `next` (the next row's anchor)
-    /// when given; ties go to the one that sees the most unseen cells besides. (Trying the
+    /// these, the one nearest to `at`, counting the way on through the anchors of the rows
+    /// `ahead` that still have an unseen cell it does not see (a position that also shows the
+    /// next rows saves their moves); ties go to the one that sees the most unseen cells
+    /// besides. (Trying the
     /// positions around the first cell, 3 drones: 3792 -> 3771 with diagonal lanes beside
     /// cardinal ones, as the border clips diagonal rows at both ends of every track; 3840 ->
     /// 3835 with cardinal lanes alone. The way on and the tie-break: 3730.1 -> 3712.8, see
@@ -98,12 +118,22 @@ impl Row {
         &self,
         footprint: &Footprint,
         at: Position,
-        next: Option<Position>,
+        ahead: &[&Row],
         unseen: impl Fn(Position) -> bool,
     ) -> Option<Position> {
         let first = *self.cells.iter().find(|&&c| unseen(c))?;
         let (c, s) = (self.centre, self.along);
-        let way = |p: Position| octile(at, p) + next.map_or(0, |n| octile(p, n));
+        let way = |p: Position| {
+            let mut here = p;
+            let mut length = octile(at, p);
+            for row in ahead {
+                if row.cells.iter().any(|&q| unseen(q) && !sees(p, q)) {
+                    length += octile(here, row.anchor());
+                    here = row.anchor();
+                }
+            }
+            length
+        };
         // Unseen cells in bounds a drone over `p` sees (negated: more sorts first).
         let reveal = |p: Position| {
             -(block_around(p)
@@ -165,6 +195,7 @@ pub(super) fn territories(
     start: Position,
     drones: usize,
     cell_cost: u64,
+    ground: &Ground,
 ) -> (Vec<Row>, Vec<usize>) {
     let finish = |rows: &[Row], ends: &[usize]| -> u64 {
         let mut begin = 0;
@@ -187,7 +218,7 @@ pub(super) fn territories(
     let cardinal = (0..6).map(|i| (lanes(footprint, i >= 3, i % 3), CARDINAL_MARGIN));
     let diagonal = (0..10).map(|i| (diagonal_lanes(footprint, i >= 5, i % 5), 0));
     for (layout, margin) in cardinal.chain(diagonal) {
-        let rows = chain_segments(layout, start);
+        let rows = chain_segments(layout, start, ground);
         let ends = balanced_cuts(&rows, start, drones, cell_cost);
         let c = finish(&rows, &ends) * (100 + margin) / 100;
         if best.as_ref().is_none_or(|(b, _, _)| c < *b) {
@@ -232,7 +263,7 @@ fn team_high_walk(footprint: &Footprint, pieces: &[Vec<&Row>], start: Position) 
             let (at, _, row) = &mut drones[k];
             // Without the way on to the next row: the walk chose worse layouts with it
             // (3 drones 3714.9 -> 3718.3, 8 drones 1677.2 -> 1680.3).
-            let goal = pieces[k][*row].sight(footprint, *at, None, |q| unseen(&seen, q));
+            let goal = pieces[k][*row].sight(footprint, *at, &[], |q| unseen(&seen, q));
             match goal {
                 Some(goal) => {
                     next = Some((k, goal));
@@ -268,7 +299,7 @@ fn team_high_walk(footprint: &Footprint, pieces: &[Vec<&Row>], start: Position) 
 /// and the pieces are chained greedily, each next piece the one with the nearest end,
 /// walked from that end. Plain lane order would cross a gap to reach a lone row beyond it
 /// and come back.
-fn chain_segments(rows: Vec<Row>, start: Position) -> Vec<Row> {
+fn chain_segments(rows: Vec<Row>, start: Position, ground: &Ground) -> Vec<Row> {
     let mut segments: Vec<Vec<Row>> = Vec::new();
     for row in rows {
         let adjacent = segments.last().and_then(|s| s.last()).is_some_and(|prev| {
@@ -293,8 +324,8 @@ fn chain_segments(rows: Vec<Row>, start: Position) -> Vec<Row> {
                 let head = s[0].anchor();
                 let tail = s[s.len() - 1].anchor();
                 [
-                    (octile(here, head), k, false),
-                    (octile(here, tail), k, true),
+                    (ground.between(here, head), k, false),
+                    (ground.between(here, tail), k, true),
                 ]
             })
             .min()
@@ -307,8 +338,8 @@ fn chain_segments(rows: Vec<Row>, start: Position) -> Vec<Row> {
         here = segment[segment.len() - 1].anchor();
         ordered.push(segment);
     }
-    improve_chain(&mut ordered, start);
-    move_segments(&mut ordered, start);
+    improve_chain(&mut ordered, start, ground);
+    move_segments(&mut ordered, start, ground);
     ordered.into_iter().flatten().collect()
 }
 
@@ -318,11 +349,11 @@ fn chain_segments(rows: Vec<Row>, start: Position) -> Vec<Row> {
 /// leaves one- and two-row nubs beside a lane, which the chain otherwise reaches with a jump
 /// there and back; a detour from the lane beside them is shorter. The cost is the octile
 /// jumps between row anchors, the chain walked from `start`.
-fn move_segments(chain: &mut Vec<Vec<Row>>, start: Position) {
+fn move_segments(chain: &mut Vec<Vec<Row>>, start: Position, ground: &Ground) {
     let head = |s: &[Row]| s[0].anchor();
     let tail = |s: &[Row]| s[s.len() - 1].anchor();
     // Signed: leaving a segment out can lengthen the chain (its ends need not lie on the way).
-    let d = |a: Position, b: Position| octile(a, b) as i64;
+    let d = |a: Position, b: Position| ground.between(a, b) as i64;
     let mut k = 0;
     while k < chain.len() {
         let before = if k == 0 { start } else { tail(&chain[k - 1]) };
@@ -337,9 +368,17 @@ fn move_segments(chain: &mut Vec<Vec<Row>>, start: Position) {
             }
             for cut in 1..segment.len() {
                 let (a, b) = (segment[cut - 1].anchor(), segment[cut].anchor());
+                let ab = d(a, b);
                 for reversed in [false, true] {
                     let (first, last) = if reversed { (t, h) } else { (h, t) };
-                    let extra = d(a, first) + d(last, b) - d(a, b);
+                    // The octile distances bound the ground ones from below: a place that
+                    // cannot beat the best so far, nor the gain, is not priced (the same
+                    // choice, far fewer look-ups).
+                    let low = octile(a, first) as i64 + octile(last, b) as i64 - ab;
+                    if low >= best.map_or(gain, |(e, ..)| e.min(gain)) {
+                        continue;
+                    }
+                    let extra = d(a, first) + d(last, b) - ab;
                     if best.is_none_or(|(e, ..)| extra < e) {
                         best = Some((extra, j, cut, reversed));
                     }
@@ -369,7 +408,7 @@ fn move_segments(chain: &mut Vec<Vec<Row>>, start: Position) {
 /// stretch of segments (each walked the other way) wherever that makes the two jumps at its
 /// ends shorter. The greedy chain leaves long jumps back across the map at its end; each
 /// segment can be walked from either end, which is what the reversal uses.
-fn improve_chain(chain: &mut [Vec<Row>], start: Position) {
+fn improve_chain(chain: &mut [Vec<Row>], start: Position, ground: &Ground) {
     let head = |s: &Vec<Row>| s[0].anchor();
     let tail = |s: &Vec<Row>| s[s.len() - 1].anchor();
     let n = chain.len();
@@ -380,14 +419,14 @@ fn improve_chain(chain: &mut [Vec<Row>], start: Position) {
         for i in 0..n {
             let before = if i == 0 { start } else { tail(&chain[i - 1]) };
             for j in i..n {
-                let old = octile(before, head(&chain[i]))
+                let old = ground.between(before, head(&chain[i]))
                     + chain
                         .get(j + 1)
-                        .map_or(0, |next| octile(tail(&chain[j]), head(next)));
-                let new = octile(before, tail(&chain[j]))
+                        .map_or(0, |next| ground.between(tail(&chain[j]), head(next)));
+                let new = ground.between(before, tail(&chain[j]))
                     + chain
                         .get(j + 1)
-                        .map_or(0, |next| octile(head(&chain[i]), head(next)));
+                        .map_or(0, |next| ground.between(head(&chain[i]), head(next)));
                 if new < old {
                     chain[i..=j].reverse();
                     for segment in &mut chain[i..=j] {
@@ -605,7 +644,13 @@ mod tests {
     #[test]
     fn a_square_is_cut_into_diagonal_lanes() {
         let square = parse(&format!("{}\n", "L".repeat(12)).repeat(12)).unwrap();
-        let (rows, _) = territories(square.footprint(), (0, 0), 3, 6);
+        let (rows, _) = territories(
+            square.footprint(),
+            (0, 0),
+            3,
+            6,
+            &Ground::new(square.footprint()),
+        );
         assert!(rows.iter().all(|r| r.along.0 != 0 && r.along.1 != 0));
         assert_eq!(rows.iter().map(|r| r.cells.len()).sum::<usize>(), 144);
     }
@@ -614,7 +659,8 @@ mod tests {
     fn pieces_cover_every_row_and_far_pieces_are_shorter() {
         // A 30 × 3 strip. Whatever lanes the team walk picks, the pieces hold every row.
         let env = parse(&format!("{0}\n{0}\n{0}\n", "L".repeat(30))).unwrap();
-        let (rows, ends) = territories(env.footprint(), (0, 0), 3, 6);
+        let (rows, ends) =
+            territories(env.footprint(), (0, 0), 3, 6, &Ground::new(env.footprint()));
         assert_eq!(ends.len(), 3);
         assert_eq!(ends[2], rows.len());
         assert_eq!(rows.iter().map(|r| r.cells.len()).sum::<usize>(), 90);
@@ -633,7 +679,7 @@ mod tests {
         // Lane x = 0..2 has rows y = 0..2 and a lone row at y = 6; lane x = 3..5 all of them.
         let env = parse("LLLLLL\nLLLLLL\nLLLLLL\n   LLL\n   LLL\n   LLL\nLLLLLL\n").unwrap();
         let rows = lanes(env.footprint(), false, 0);
-        let chained = chain_segments(rows, (0, 0));
+        let chained = chain_segments(rows, (0, 0), &Ground::new(env.footprint()));
         let centres: Vec<(i32, i32)> = chained.iter().map(|r| r.centre).collect();
         assert_eq!(centres.len(), 11);
         assert_eq!(&centres[..3], &[(1, 0), (1, 1), (1, 2)]);
@@ -681,7 +727,8 @@ mod tests {
             vec![row((1, 2))],
             lane(3, &[4, 3, 2, 1, 0]),
         ];
-        move_segments(&mut chain, (0, 0));
+        let env = parse(&"LLLL\n".repeat(5)).unwrap();
+        move_segments(&mut chain, (0, 0), &Ground::new(env.footprint()));
         let centres: Vec<Position> = chain.iter().flatten().map(|r| r.centre).collect();
         assert_eq!(
             &centres[..6],
