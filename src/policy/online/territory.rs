@@ -423,6 +423,15 @@ fn improve_chain(chain: &mut [Vec<Row>], start: Position, ground: &Ground) {
                     + chain
                         .get(j + 1)
                         .map_or(0, |next| ground.between(tail(&chain[j]), head(next)));
+                // The octile distances bound the ground ones from below: a reversal they
+                // already price no shorter is not priced further (the same choices).
+                let low = octile(before, tail(&chain[j]))
+                    + chain
+                        .get(j + 1)
+                        .map_or(0, |next| octile(head(&chain[i]), head(next)));
+                if low >= old {
+                    continue;
+                }
                 let new = ground.between(before, tail(&chain[j]))
                     + chain
                         .get(j + 1)
