@@ -179,7 +179,7 @@ fn online_three_drone_coverage_time_on_the_sample_is_unchanged() {
         .iter()
         .map(|name| run(&load(&nominal(name)), &config(3)).time)
         .sum();
-    assert_eq!(total, 34408);
+    assert_eq!(total, 34032);
 }
 
 /// On a dense map whose start is Close, `online` sweeps the `mstc` tree from the first step
@@ -197,7 +197,7 @@ fn online_sweeps_a_dense_map_with_a_close_start_as_mstc_does() {
         );
     }
     assert_eq!(run(&env, &config(3)).time, 4358);
-    assert_eq!(run_policy(&env, &config(3), lanes_only()).time, 5528);
+    assert_eq!(run_policy(&env, &config(3), lanes_only()).time, 5454);
 }
 
 /// A dense map whose start is Far begins with the lanes at High and turns to the tree once
@@ -207,9 +207,9 @@ fn online_sweeps_a_dense_map_with_a_close_start_as_mstc_does() {
 fn online_changes_course_when_the_first_cells_contradict_the_start() {
     let dense = load(&nominal("testMixed33.env"));
     assert_eq!(run(&dense, &config(3)).time, 3836);
-    assert_eq!(run_policy(&dense, &config(3), lanes_only()).time, 5154);
+    assert_eq!(run_policy(&dense, &config(3), lanes_only()).time, 5302);
     let sparse = load(&nominal("testMixed29.env"));
-    assert_eq!(run(&sparse, &config(3)).time, 2132);
+    assert_eq!(run(&sparse, &config(3)).time, 2142);
     let mstc = run_policy(&sparse, &config(3), PolicySpec::named("mstc"));
     assert_eq!(mstc.time, 3300);
 }

@@ -44,12 +44,12 @@
 //! | drones | dropout 0 (seed 0) | dropout 0.0005 (seeds 0..8) |
 //! |---|---|---|
 //! | 1 | 10137, 1.63 | 10137, 1.63 (no failure can happen) |
-//! | 3 | 3641, 1.80 | 6407, 3.03 |
-//! | 8 | 1628, 1.95 | 1797, 2.12 |
+//! | 3 | 3635, 1.79 | 6400, 3.03 |
+//! | 8 | 1628, 1.96 | 1798, 2.12 |
 //!
 //! Every run completes. With 3 drones the ratio is 2.21 on the 37 scattered sparse maps
-//! (Bernoulli, about 20 % Close; mean 3962), 1.84 on the 33 clustered ones (under 16 % Close,
-//! a few small clusters far apart; mean 2245) and 1.22 on the 29 dense ones (mean 4822, swept
+//! (Bernoulli, about 20 % Close; mean 3960), 1.83 on the 33 clustered ones (under 16 % Close,
+//! a few small clusters far apart; mean 2238) and 1.22 on the 29 dense ones (mean 4811, swept
 //! by the tree; `mstc` 4773: the 8 dense maps with a Far start pay for their first High
 //! moves). Step by step (3 drones, mean, ratio): 3941.6, 1.98 -> 3839.8, 1.95
 //! (the dense hand-over) -> bound with Ascend prices, 1.94 -> 3796.2, 1.91 (lone groups on the
@@ -64,7 +64,9 @@
 //! counted, so one that also sees the next rows wins; scattered maps 4060 -> 3962, clustered
 //! 2234 -> 2245, dense 4818 -> 4822; 1 drone 10233.6 -> 10136.9, 8 drones 1654.9 -> 1627.5,
 //! dropout 0.0005 with 3 drones 6465.4 -> 6407.4 and with 8 1822.0 -> 1796.7; steps by
-//! part in [`ground`]). The three Close steps together,
+//! part in [`ground`]) -> 3635.1, 1.794 (the pieces balanced with ground travel to them and
+//! between their rows; 8 drones 1627.5 -> 1628.0, dropout 0.0005 with 3 drones 6407.4 ->
+//! 6399.8, with 8 1796.7 -> 1798.3; 1 drone the same). The three Close steps together,
 //! 1 drone 10354.7 -> 10293.1, 8 drones 1678.4 -> 1658.9, dropout 0.0005 with 3 drones
 //! 6552.8 -> 6496.0 and with 8 1852.9 -> 1830.2 (`/tmp/o2eval.sh`-style batches: `oprc batch
 //! … --policy online --drones N [--dropout 0.0005 --seeds 0..8]`). Not paid with diagonal

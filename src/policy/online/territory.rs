@@ -59,15 +59,19 @@
 //! more than 20 steps over their octile length (18580 steps, 9 % of the High moves' time;
 //! clustered maps 101 flights, 7720 steps, 6 %). Chaining, 2-opt and Or-opt by [`Ground`]
 //! instead, with the drones' own re-ordering ([`super::order`]) and a sight that counts the
-//! next 8 rows: High moves on the scattered maps 201104 -> 191182 drone-steps (4.04 -> 3.87
-//! steps per cell revealed; clustered 130964 -> 130850), 3 drones 3673.4 -> 3641.4 (see the
-//! module docs of `online` for the rest). By part (3 drones): the sight alone 3672.0; with
+//! next 8 rows: 3 drones 3673.4 -> 3641.4 (see the module docs of `online` for the rest);
+//! with the pieces balanced by ground travel too (below), High moves on the scattered maps
+//! 201104 -> 192424 drone-steps (4.04 -> 3.89 steps per cell revealed; cardinal moves 4800
+//! -> 4695, diagonal ones that see at most 2 cells 2242 -> 1866), clustered 130964 ->
+//! 129224 (4.00 -> 3.96). By part (3 drones): the sight alone 3672.0; with
 //! exact (A*) ground distances in the drones' re-ordering 3659.6, also in chaining and
 //! 2-opt 3652.4 but a batch of the 99 maps twenty times slower, hence the landmark bounds;
 //! with 12 landmarks everywhere 3649.5, 16 3641.4, 24 3647.1. The old sight (the way on to
 //! the next row with something Unseen) with the ground order: 3644.1 (1 drone 10168.5
 //! against 10136.9, 8 drones 1628.7 against 1627.5). Left out: charging the team walk the
-//! detour where its straight hop leaves the footprint (3663.0).
+//! detour where its straight hop leaves the footprint (3663.0). Balancing the pieces
+//! ([`balanced_cuts`]) with ground travel to a piece and between its rows too: 3641.4 ->
+//! 3635.1 (8 drones 1627.5 -> 1628.0).
 
 use crate::world::{Footprint, Position, block_around};
 
@@ -219,7 +223,7 @@ pub(super) fn territories(
     let diagonal = (0..10).map(|i| (diagonal_lanes(footprint, i >= 5, i % 5), 0));
     for (layout, margin) in cardinal.chain(diagonal) {
         let rows = chain_segments(layout, start, ground);
-        let ends = balanced_cuts(&rows, start, drones, cell_cost);
+        let ends = balanced_cuts(&rows, start, drones, cell_cost, ground);
         let c = finish(&rows, &ends) * (100 + margin) / 100;
         if best.as_ref().is_none_or(|(b, _, _)| c < *b) {
             best = Some((c, rows, ends));
@@ -543,28 +547,48 @@ fn diagonal_lanes(footprint: &Footprint, flipped: bool, phase: i32) -> Vec<Row> 
 /// Cuts `rows` (in walking order) into at most `drones` contiguous pieces so that the largest
 /// of "travel from `start` to the piece + its estimated work" is as small as a greedy cut can
 /// make it. Work is `cell_cost` steps per cell plus half of each jump between rows that are
-/// not beside each other; travel is the octile distance in steps.
+/// not beside each other; travel and jumps are `ground` travel estimates in steps.
 /// Returns the end index (exclusive) of each piece; pieces may be empty.
-fn balanced_cuts(rows: &[Row], start: Position, drones: usize, cell_cost: u64) -> Vec<usize> {
+fn balanced_cuts(
+    rows: &[Row],
+    start: Position,
+    drones: usize,
+    cell_cost: u64,
+    ground: &Ground,
+) -> Vec<usize> {
     let cost = |r: &Row| cell_cost * r.cells.len() as u64;
-    let travel = |r: &Row| octile(start, r.anchor());
+    let travels: Vec<u64> = rows
+        .iter()
+        .map(|r| ground.between(start, r.anchor()))
+        .collect();
     // The jump to a row not beside the one before: a piece holding scattered runs is more
     // work than its cells say. Half of it is counted (the drones re-chain their rows, and a
     // jump often crosses rows seen on the way); counting all of it, or a quarter, or three
     // quarters, measured worse (3 drones 3947, 3961, 3949 against 3944).
-    let jump = |i: usize| jump(&rows[i - 1], &rows[i]) / 2;
+    let jumps: Vec<u64> = (0..rows.len())
+        .map(|i| {
+            i.checked_sub(1).map_or(0, |p| {
+                let (a, b) = (&rows[p], &rows[i]);
+                ground
+                    .between(a.anchor(), b.anchor())
+                    .saturating_sub(octile((0, 0), a.along))
+                    / 2
+            })
+        })
+        .collect();
+    let jump = |i: usize| jumps[i];
     // Greedy: each piece takes rows while its span stays within `limit`.
     let cut = |limit: u64| -> Vec<usize> {
         let mut ends = Vec::with_capacity(drones);
         let mut i = 0;
         while i < rows.len() && ends.len() < drones {
             // A drone walks its piece from whichever end is nearer the start.
-            let to_first = travel(&rows[i]);
+            let to_first = travels[i];
             let mut work = cost(&rows[i]);
             i += 1;
             while i < rows.len() && {
                 let more = cost(&rows[i]) + jump(i);
-                to_first.min(travel(&rows[i])) + work + more <= limit
+                to_first.min(travels[i]) + work + more <= limit
             } {
                 work += cost(&rows[i]) + jump(i);
                 i += 1;
@@ -574,7 +598,7 @@ fn balanced_cuts(rows: &[Row], start: Position, drones: usize, cell_cost: u64) -
         ends
     };
     let total: u64 = rows.iter().map(cost).sum::<u64>() + (1..rows.len()).map(jump).sum::<u64>();
-    let far = rows.iter().map(travel).max().unwrap_or(0);
+    let far = travels.iter().copied().max().unwrap_or(0);
     let (mut lo, mut hi) = (0, total + far + 1);
     while lo < hi {
         let mid = (lo + hi) / 2;
@@ -677,7 +701,7 @@ mod tests {
         // farther from the start are shorter.
         let lane = lanes(env.footprint(), true, 0);
         assert_eq!(lane.len(), 30);
-        let ends = balanced_cuts(&lane, (0, 0), 3, 6);
+        let ends = balanced_cuts(&lane, (0, 0), 3, 6, &Ground::new(env.footprint()));
         assert_eq!(ends[2], 30);
         let sizes = [ends[0], ends[1] - ends[0], ends[2] - ends[1]];
         assert!(sizes[0] > sizes[1] && sizes[1] > sizes[2], "{sizes:?}");
