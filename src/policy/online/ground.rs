@@ -13,7 +13,9 @@
 //! slower; a few distance fields from landmarks spread over the footprint
 //! (farthest-point sampling) cost a few Dijkstra searches per map and a table look-up per
 //! pair, and see the large detours: a landmark at the tip of a nub tells cells on the nub
-//! from cells across the notch.
+//! from cells across the notch. Sixteen landmarks: a batch of the 99 maps with 3 drones
+//! (`oprc batch … --policy online --drones 3`, median of 3) took 1.06 s -> 1.13 s of wall
+//! time (2.00 s -> 2.18 s of CPU).
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -21,7 +23,8 @@ use std::collections::BinaryHeap;
 use crate::planning::octile;
 use crate::world::{Footprint, Position, block_around};
 
-/// How many landmarks a footprint gets.
+/// How many landmarks a footprint gets (3 drones on the nominal maps: 12 gave a mean of
+/// 3649.5, 16 3641.4, 24 3647.1, before the pieces were balanced by ground travel too).
 const LANDMARKS: usize = 16;
 
 /// Ground distance fields from a few landmark cells of one footprint.
