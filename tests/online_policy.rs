@@ -179,7 +179,7 @@ fn online_three_drone_coverage_time_on_the_sample_is_unchanged() {
         .iter()
         .map(|name| run(&load(&nominal(name)), &config(3)).time)
         .sum();
-    assert_eq!(total, 34310);
+    assert_eq!(total, 33146);
 }
 
 /// On a dense map whose start is Close, `online` sweeps the `mstc` tree from the first step
@@ -197,21 +197,21 @@ fn online_sweeps_a_dense_map_with_a_close_start_as_mstc_does() {
         );
     }
     assert_eq!(run(&env, &config(3)).time, 4358);
-    assert_eq!(run_policy(&env, &config(3), lanes_only()).time, 5556);
+    assert_eq!(run_policy(&env, &config(3), lanes_only()).time, 5454);
 }
 
 /// A dense map whose start is Far begins with the lanes and turns to the tree as soon as the
 /// cells known (at least 9, a High view's worth) are 65 % Close, planned from where the
-/// drones then are (before that hand-over it waited for the 30-cell sample: 4008; `mstc`
-/// 3778; planned from the start, not from the drones, 3828); a sparse map whose start is Close begins with the tree and turns to the lanes once
-/// its first cells are plainly sparse.
+/// drones then are (when it waited for the 30-cell sample: 4008; `mstc` 3778; planned from
+/// the start, not from the drones, 3828); a sparse map whose start is Close begins with the
+/// tree and turns to the lanes once its first cells are plainly sparse.
 #[test]
 fn online_changes_course_when_the_first_cells_contradict_the_start() {
     let dense = load(&nominal("testMixed33.env"));
-    assert_eq!(run(&dense, &config(3)).time, 3798);
-    assert_eq!(run_policy(&dense, &config(3), lanes_only()).time, 4946);
+    assert_eq!(run(&dense, &config(3)).time, 3800);
+    assert_eq!(run_policy(&dense, &config(3), lanes_only()).time, 5302);
     let sparse = load(&nominal("testMixed29.env"));
-    assert_eq!(run(&sparse, &config(3)).time, 2028);
+    assert_eq!(run(&sparse, &config(3)).time, 2142);
     let mstc = run_policy(&sparse, &config(3), PolicySpec::named("mstc"));
     assert_eq!(mstc.time, 3300);
 }
@@ -222,10 +222,10 @@ fn online_changes_course_when_the_first_cells_contradict_the_start() {
 #[test]
 fn online_covers_lone_close_groups_on_the_spot_unless_told_not_to() {
     let env = load(&nominal("testMixed44.env"));
-    assert_eq!(run(&env, &config(3)).time, 1768);
+    assert_eq!(run(&env, &config(3)).time, 1688);
     let mut never = PolicySpec::named("online");
     never.params.insert("isolated_percent".into(), 0.into());
-    assert_eq!(run_policy(&env, &config(3), never).time, 1970);
+    assert_eq!(run_policy(&env, &config(3), never).time, 1920);
 }
 
 #[test]

@@ -6,12 +6,12 @@
 //!   Close start sweeps the tree, and a Far one the lanes until the cells known (a High
 //!   view's worth at least) are `dense_percent` % Close; the tree is then planned from where
 //!   the drones are, without the cells already covered. The judgement can turn either way.
-//! - Otherwise the footprint is cut into lanes walked boustrophedon-wise and chained across gaps:
-//!   diagonal ones (a diagonal High step sees five new cells) unless cardinal 3-wide ones
-//!   are clearly sooner, the layout chosen by simulating the team's High walk
-//!   ([`territory`]); each drone
-//!   gets a contiguous piece of that walk, balanced by estimated work including the travel
-//!   from the shared start and half of each jump inside the piece, and walks it from
+//! - Otherwise the footprint is cut into lanes walked boustrophedon-wise and chained across
+//!   gaps by ground travel ([`ground`]: a notch in a ragged border is flown around): diagonal
+//!   ones (a diagonal High step sees five new cells) unless cardinal 3-wide ones are clearly
+//!   sooner, the layout chosen by simulating the team's High walk ([`territory`]); each drone
+//!   gets a contiguous piece of that walk, balanced by estimated work including the ground
+//!   travel from the shared start and between the rows of the piece, and walks it from
 //!   whichever end is nearer the start.
 //! - Row by row, a drone scans High or sweeps Low, from the Close density in its recent
 //!   window ([`strategy`]); before anything is known, from whether its start cell is Close.
@@ -22,7 +22,7 @@
 //!   covers those within 3 cells (it would come back for them at the end: on the dense maps
 //!   those trips were most of the moves that covered nothing); it covers the rest at the end
 //!   with a short tour ([`close_tour`]: nearest neighbour, 2-opt and Or-opt over exact
-//!   ground distances, then double-bridge kicks). Once every drone has scanned its rows, the
+//!   ground distances, then kicks that swap two runs of it). Once every drone has scanned its rows, the
 //!   Close cells left are shared out afresh among the drones from where each will be free,
 //!   so that their tours end together ([`team_tours`]): the drones end their scans at
 //!   different times, and before, the first to finish its tour flew across the map to steal
@@ -36,9 +36,9 @@
 //!   ([`detour`]).
 //! - A drone that fails leaves its unfinished rows and Close cells to the live drone whose
 //!   work ends nearest. A drone that runs out of work takes, from the drone with the most
-//!   work left (the jumps between its rows counted), the tail of its rows or of its Close tour, whichever lets the two finish
-//!   together soonest, its travel to the tail counted ([`rebalance`]); with nothing worth
-//!   splitting it covers the nearest cell left.
+//!   work left (the jumps between its rows counted), the tail of its rows or of its Close
+//!   tour, whichever lets the two finish together soonest, its travel to the tail counted
+//!   ([`rebalance`]); with nothing worth splitting it covers the nearest cell left.
 //!
 //! All state is kept between calls and updated only for drones that wait, so a call costs
 //! little; nothing iterates a hash map and nothing is random.
@@ -49,15 +49,15 @@
 //!
 //! | drones | dropout 0 (seed 0) | dropout 0.0005 (seeds 0..8) |
 //! |---|---|---|
-//! | 1 | 10178, 1.64 | 10178, 1.64 (no failure can happen) |
-//! | 3 | 3605, 1.78 | 6398, 3.03 |
-//! | 8 | 1609, 1.93 | 1780, 2.10 |
+//! | 1 | 10092, 1.62 | 10092, 1.62 (no failure can happen) |
+//! | 3 | 3568, 1.76 | 6331, 3.00 |
+//! | 8 | 1589, 1.90 | 1761, 2.07 |
 //!
-//! Every run completes. With 3 drones the ratio is 2.19 on the 37 scattered sparse maps
-//! (Bernoulli, about 20 % Close; mean 3918), 1.82 on the 33 clustered ones (under 16 % Close,
-//! a few small clusters far apart; mean 2219) and 1.21 on the 29 dense ones (mean 4782, swept
+//! Every run completes. With 3 drones the ratio is 2.13 on the 37 scattered sparse maps
+//! (Bernoulli, about 20 % Close; mean 3816), 1.82 on the 33 clustered ones (under 16 % Close,
+//! a few small clusters far apart; mean 2224) and 1.21 on the 29 dense ones (mean 4780, swept
 //! by the tree; `mstc` 4773: the 10 dense maps with a Far start pay for their first moves on
-//! the lanes, 4803 against 4777, where waiting for the 30-cell sample cost 4909). Step by
+//! the lanes, 4797 against 4777, where waiting for the 30-cell sample cost 4909). Step by
 //! step (3 drones, mean, ratio): 3941.6, 1.98 -> 3839.8, 1.95
 //! (the dense hand-over) -> bound with Ascend prices, 1.94 -> 3796.2, 1.91 (lone groups on the
 //! spot) and 3764.9, 1.91 (diagonal lanes), each alone -> 3730.1, 1.86 both -> 3715.8, 1.85
@@ -65,17 +65,24 @@
 //! at 14 %; [`isolated`]) -> 3698.6, 1.83 (cells the tour would detour for, [`detour`]) ->
 //! 3693.6, 1.83 (32 tour kicks instead of 8, [`close_tour`]) -> 3673.4, 1.82 (a High row's
 //! sight chosen with the way on to the next row counted, [`territory`]; alone it took 3730.1
-//! to 3712.8, nearly all on the clustered maps) -> 3663.7, 1.81 (a Far start turns to the
-//! tree once its first known cells look dense, [`dense`]; the sparse maps unchanged, the
-//! dense ones with a Far start 4909.2 -> 4813.4) -> 3662.6, 1.81 (that tree planned from
-//! where the drones are: 4802.8; `mstc::low_sweep_from`; both together, 1 drone 10233.6 ->
-//! 10214.6, 8 drones 1654.9 -> 1648.2, dropout 0.0005 with 3 drones 6465.4 -> 6443.1 and
-//! with 8 1822.0 -> 1815.5) -> 3604.8, 1.78 (the Close cells left shared out when the scan
-//! ends, [`team_tours`], and kicks that search only around what they touch, [`close_tour`],
-//! 100 for a drone's own tour, 250 for each shared one; measured alone, before the dense
-//! steps: 3673.4 -> 3630.6 -> 3615.6, the scattered maps 4060.1 -> 3956.9 -> 3918.2; with
-//! the dense steps, 1 drone 10214.6 -> 10178.4, 8 drones 1648.2 -> 1608.9, dropout 0.0005
-//! with 3 drones 6443.1 -> 6397.9 and with 8 1815.5 -> 1779.6).
+//! to 3712.8, nearly all on the clustered maps). Then three steps made side by side, each
+//! measured alone from 3673.4, and together:
+//! - a Far start turns to the tree once its first known cells look dense, [`dense`], and
+//!   that tree is planned from where the drones are (`mstc::low_sweep_from`): 3663.7, then
+//!   3662.6, 1.81 (the sparse maps unchanged, the 10 dense ones with a Far start 4909.2 ->
+//!   4813.4 -> 4802.8; 1 drone 10214.6, 8 drones 1648.2);
+//! - the Close cells left shared out among the drones when the scan ends, [`team_tours`],
+//!   then kicks that search only around what they touch, [`close_tour`] (100 for a drone's
+//!   own tour, 250 for each shared one): 3630.6, then 3615.6, 1.78 (the scattered maps
+//!   4060.1 -> 3956.9 -> 3918.2; 1 drone 10197.4, 8 drones 1615.6);
+//! - rows ordered by ground travel, not octile distance (a ragged border's notches had
+//!   drones flying around them seeing nothing, [`ground`]), a High row's sight chosen with
+//!   the drone's next 8 rows counted, and the pieces balanced with ground travel to them and
+//!   between their rows: 3641.4, then 3635.1, 1.79 (the scattered maps 4060 -> 3960, the
+//!   others within 5; 1 drone 10136.9, 8 drones 1628.0; steps by part in [`ground`]);
+//! - the dense and tour steps together 3604.8, 1.78; all three **3567.7, 1.757** (1 drone
+//!   10092.0, 8 drones 1588.9; dropout 0.0005 with 3 drones 6331.3 and with 8 1761.4).
+//!
 //! Measured on the scattered maps before the shared tours, from a log of every action
 //! (3 drones): 41 % of the drones' time went to their own tours (17.7 steps per Close
 //! cell, 7.8 of them moves over covered cells), 3.4 % to tours stolen from others (1.5 per
@@ -118,6 +125,7 @@
 mod close_tour;
 mod dense;
 mod detour;
+mod ground;
 mod isolated;
 mod motion;
 mod order;
@@ -138,6 +146,7 @@ use super::tour_follower::TourFollower;
 use super::{Annotation, PersistentPolicy, Policy};
 use crate::planning::{GroundDistance, octile};
 use close_tour::short_tour;
+use ground::Ground;
 use motion::Motion;
 use order::{RUN_GAP, walk_order};
 use strategy::{DensityWindow, Mode, Strategy};
@@ -221,6 +230,8 @@ struct Plan {
     /// How many drones were live when the Close cells left were last shared out among them
     /// ([`team_tours`]); 0 before.
     shared: usize,
+    /// Ground travel estimates for ordering rows.
+    ground: Ground,
 }
 
 /// The `online` policy (see the module documentation).
@@ -264,7 +275,8 @@ impl Plan {
             .first()
             .map(|(_, s)| s.position().ground)
             .unwrap_or_else(|| footprint.default_start());
-        let (rows, ends) = territories(footprint, start, drones, params.cell_cost);
+        let ground = Ground::new(footprint);
+        let (rows, ends) = territories(footprint, start, drones, params.cell_cost, &ground);
         let mut begin = 0;
         let agents = ends
             .iter()
@@ -289,6 +301,7 @@ impl Plan {
             team: (0, 0),
             distance: GroundDistance::new(),
             shared: 0,
+            ground,
         };
         // Drones absent from the first view (a persistent run's earlier failures) leave
         // their pieces to the others.
@@ -428,8 +441,13 @@ impl Plan {
                 let row = &self.rows[r];
                 let goal = match mode {
                     Mode::High => {
-                        let next = next_to_see(&self.rows, &agent.rows, info);
-                        high_goal(row, at, next, info)
+                        let ahead: Vec<&Row> = agent
+                            .rows
+                            .iter()
+                            .take(LOOK_AHEAD)
+                            .map(|&n| &self.rows[n])
+                            .collect();
+                        high_goal(row, at, &ahead, info)
                     }
                     Mode::Low => {
                         let next = agent.rows.front().map(|&n| self.rows[n].anchor());
@@ -474,13 +492,14 @@ impl Plan {
             // the nominal maps: 3 drones dense 5301 -> 5260, sparse 3515 -> 3507; 1 drone
             // 11078 -> 11023; 8 drones 1839 -> 1814. Reordering each piece once when it is
             // planned instead: dense 5262 but sparse 3541.
+            let ground = &self.ground;
             if agent
                 .rows
                 .front()
-                .is_some_and(|&r| octile(at.ground, self.rows[r].anchor()) > RUN_GAP)
+                .is_some_and(|&r| ground.between(at.ground, self.rows[r].anchor()) > RUN_GAP)
             {
                 let ids: Vec<usize> = agent.rows.iter().copied().collect();
-                agent.rows = walk_order(&self.rows, &ids, at.ground);
+                agent.rows = walk_order(&self.rows, &ids, at.ground, &|a, b| ground.between(a, b));
             }
             if let Some(&r) = agent.rows.front() {
                 // Before any row is seen, the drone's own cell (the start) is the only
@@ -603,37 +622,23 @@ fn piece_order(rows: &[Row], piece: std::ops::Range<usize>, start: Position) -> 
     order
 }
 
-/// Where a High drone goes after its current row: the anchor of the first of its next
-/// [`LOOK_AHEAD`] rows that still has an Unseen cell (rows seen on the way are skipped),
-/// else of its next row. (Taking the next row whatever it holds, 3 drones 3714.9 against
-/// 3712.8, 1 drone 10321.1 against 10307.2; looking through 2 or 4 rows, 3713.1 and 3712.9,
-/// through 16 the same as 8.)
-fn next_to_see(rows: &[Row], ids: &VecDeque<usize>, info: &EnvironmentInfo) -> Option<Position> {
-    ids.iter()
-        .take(LOOK_AHEAD)
-        .map(|&n| &rows[n])
-        .find(|r| {
-            r.cells
-                .iter()
-                .any(|&q| info.get(q) == Some(PatchInfo::Unseen))
-        })
-        .or_else(|| ids.front().map(|&n| &rows[n]))
-        .map(Row::anchor)
-}
-
-/// How many of its next rows [`next_to_see`] looks through.
+/// How many of its next rows a High drone's choice of sight looks through ([`high_goal`]).
+/// (With the way on to the first of them that had something Unseen, 8 gave 3 drones
+/// 3712.8 against 3714.9 for the next row whatever it held, 3713.1 and 3712.9 for 2 and 4
+/// rows, the same for 16.)
 const LOOK_AHEAD: usize = 8;
 
 /// A High position that sees every Unseen cell of `row` ([`Row::sight`]), chosen with the
-/// way on to `next` (the anchor of the drone's next row) counted: a row clipped by the
-/// border or partly seen can often be seen from a position on the way to the next one.
+/// way on through `ahead` (the drone's next rows) counted: a row clipped by the border or
+/// partly seen can often be seen from a position on the way to the next one, or from one
+/// that sees the next rows too.
 fn high_goal(
     row: &Row,
     at: DronePosition,
-    next: Option<Position>,
+    ahead: &[&Row],
     info: &EnvironmentInfo,
 ) -> Option<DronePosition> {
-    row.sight(info.footprint(), at.ground, next, |q| {
+    row.sight(info.footprint(), at.ground, ahead, |q| {
         info.get(q) == Some(PatchInfo::Unseen)
     })
     .map(DronePosition::high)
