@@ -5,9 +5,11 @@
 //! and iterated local search on top ([`iterated_open_tour`]).
 
 use std::cmp::Reverse;
-use std::collections::{BinaryHeap, HashMap, VecDeque};
-use std::hash::{BuildHasherDefault, Hasher};
+use std::collections::{BinaryHeap, VecDeque};
 
+use rustc_hash::FxHashMap;
+
+use crate::world::rng::{self, Stream};
 use crate::world::{Footprint, NEIGHBOR_OFFSETS, Position, Time};
 
 use super::route::octile;
@@ -154,14 +156,8 @@ pub fn iterated_open_tour(
     let n = search.tour.len();
     if n >= 4 {
         let mut length = search.length();
-        // An LCG (Knuth's MMIX constants).
-        let mut state = seed;
-        let mut next = |m: usize| {
-            state = state
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            (state >> 33) as usize % m
-        };
+        let mut rng = rng::seeded(seed, Stream::Policy);
+        let mut next = |m: usize| rng::uniform_below(&mut rng, m as u64) as usize;
         for kick in 0..kicks {
             // Every other kick trades runs of any length, for the tour's coarse shape.
             let span = if kick % 2 == 1 { n } else { KICK_SPAN };
@@ -206,25 +202,6 @@ pub fn iterated_open_tour(
 /// The longest run a local kick of [`iterated_open_tour`] moves.
 const KICK_SPAN: usize = 8;
 
-/// A hasher for the memo's integer keys (the Fx multiply-rotate), much cheaper than SipHash;
-/// keys are not attacker-chosen.
-#[derive(Default)]
-struct PairHasher(u64);
-
-impl Hasher for PairHasher {
-    fn finish(&self) -> u64 {
-        self.0
-    }
-    fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.write_u64(u64::from(b));
-        }
-    }
-    fn write_u64(&mut self, word: u64) {
-        self.0 = (self.0.rotate_left(5) ^ word).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
-    }
-}
-
 /// A 2-opt move: the stretch `tour[lo..=hi]` to reverse, the two edges it adds and the two it
 /// removes (a zero-length self-edge where the tour's end leaves only one).
 type Reversal = (usize, usize, [(u32, u32); 2], [(u32, u32); 2]);
@@ -238,7 +215,9 @@ struct LocalSearch<'d, D> {
     at: Vec<u32>,
     /// Per id, the ids of its nearest cells in the plane, nearest first.
     near: Vec<Vec<u32>>,
-    memo: HashMap<u64, i64, BuildHasherDefault<PairHasher>>,
+    /// Ground times by cell pair; Fx hashing, far cheaper than SipHash for integer keys that
+    /// are not attacker-chosen.
+    memo: FxHashMap<u64, i64>,
     dist: &'d mut D,
     queue: VecDeque<u32>,
     queued: Vec<bool>,
@@ -251,7 +230,7 @@ impl<'d, D: FnMut(Position, Position) -> Time> LocalSearch<'d, D> {
             tour: (0..n as u32).collect(),
             at: (0..n as u32).collect(),
             near: Vec::new(),
-            memo: HashMap::default(),
+            memo: FxHashMap::default(),
             dist,
             queue: (0..n as u32).collect(),
             queued: vec![true; n],

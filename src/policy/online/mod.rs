@@ -49,13 +49,13 @@
 //!
 //! | drones | dropout 0 (seed 0) | dropout 0.0005 (seeds 0..8) |
 //! |---|---|---|
-//! | 1 | 10092, 1.62 | 10092, 1.62 (no failure can happen) |
-//! | 3 | 3568, 1.76 | 6331, 3.00 |
-//! | 8 | 1589, 1.90 | 1761, 2.07 |
+//! | 1 | 10094, 1.62 | 10094, 1.62 (no failure can happen) |
+//! | 3 | 3568, 1.76 | 6333, 3.00 |
+//! | 8 | 1587, 1.90 | 1759, 2.07 |
 //!
 //! Every run completes. With 3 drones the ratio is 2.13 on the 37 scattered sparse maps
-//! (Bernoulli, about 20 % Close; mean 3816), 1.82 on the 33 clustered ones (under 16 % Close,
-//! a few small clusters far apart; mean 2224) and 1.21 on the 29 dense ones (mean 4780, swept
+//! (Bernoulli, about 20 % Close; mean 3821), 1.81 on the 33 clustered ones (under 16 % Close,
+//! a few small clusters far apart; mean 2220) and 1.21 on the 29 dense ones (mean 4780, swept
 //! by the tree; `mstc` 4773: the 10 dense maps with a Far start pay for their first moves on
 //! the lanes, 4797 against 4777, where waiting for the 30-cell sample cost 4909). Step by
 //! step (3 drones, mean, ratio): 3941.6, 1.98 -> 3839.8, 1.95
@@ -80,8 +80,11 @@
 //!   the drone's next 8 rows counted, and the pieces balanced with ground travel to them and
 //!   between their rows: 3641.4, then 3635.1, 1.79 (the scattered maps 4060 -> 3960, the
 //!   others within 5; 1 drone 10136.9, 8 drones 1628.0; steps by part in [`ground`]);
-//! - the dense and tour steps together 3604.8, 1.78; all three **3567.7, 1.757** (1 drone
-//!   10092.0, 8 drones 1588.9; dropout 0.0005 with 3 drones 6331.3 and with 8 1761.4).
+//! - the dense and tour steps together 3604.8, 1.78; all three 3567.7, 1.757 (1 drone
+//!   10092.0, 8 drones 1588.9; dropout 0.0005 with 3 drones 6331.3 and with 8 1761.4);
+//!   with the tour kicks drawn from `world::rng` instead of a hand-written generator,
+//!   **3568.1, 1.757** (1 drone 10094.0, 8 drones 1586.9; dropout 0.0005 with 3 drones
+//!   6333.1 and with 8 1759.1).
 //!
 //! Measured on the scattered maps before the shared tours, from a log of every action
 //! (3 drones): 41 % of the drones' time went to their own tours (17.7 steps per Close
