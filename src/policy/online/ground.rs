@@ -18,10 +18,9 @@
 //! time (2.00 s -> 2.18 s of CPU).
 
 use std::cmp::Reverse;
-use std::collections::BinaryHeap;
 
-use crate::planning::octile;
-use crate::world::{Footprint, Position, block_around};
+use crate::planning::{DistanceField, octile};
+use crate::world::{DronePosition, Footprint, Position, block_around};
 
 /// How many landmarks a footprint gets (3 drones on the nominal maps: 12 gave a mean of
 /// 3649.5, 16 3641.4, 24 3647.1, before the pieces were balanced by ground travel too).
@@ -117,43 +116,18 @@ impl Ground {
     }
 }
 
-/// Ground time from `from` to every cell (Dijkstra, 10 a cardinal move, 14 a diagonal one).
+/// Ground time from `from` to every cell by grid index (`u32::MAX`: unreachable), from the
+/// ground-only [`DistanceField`] at Low.
 fn field(footprint: &Footprint, from: Position) -> Vec<u32> {
     let grid = footprint.grid();
-    let mut time = vec![u32::MAX; grid.len()];
-    let Some(s) = grid.index(from) else {
-        return time;
-    };
-    time[s] = 0;
-    let mut heap = BinaryHeap::from([Reverse((0u32, s))]);
-    while let Some(Reverse((t, i))) = heap.pop() {
-        if t > time[i] {
-            continue;
-        }
-        let (x, y) = grid.position(i);
-        for (dx, dy) in [
-            (1, 0),
-            (-1, 0),
-            (0, 1),
-            (0, -1),
-            (1, 1),
-            (1, -1),
-            (-1, 1),
-            (-1, -1),
-        ] {
-            let q = (x + dx, y + dy);
-            if !footprint.contains(q) {
-                continue;
-            }
-            let Some(j) = grid.index(q) else { continue };
-            let next = t + if dx != 0 && dy != 0 { 14 } else { 10 };
-            if next < time[j] {
-                time[j] = next;
-                heap.push(Reverse((next, j)));
-            }
-        }
-    }
-    time
+    let distances = DistanceField::new(footprint, DronePosition::low(from), false);
+    (0..grid.len())
+        .map(|i| {
+            distances
+                .time_to(DronePosition::low(grid.position(i)))
+                .map_or(u32::MAX, |t| u32::try_from(t).unwrap_or(u32::MAX))
+        })
+        .collect()
 }
 
 #[cfg(test)]
