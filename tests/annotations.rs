@@ -354,3 +354,66 @@ fn run_records_them_and_export_draws_them_only_when_asked() {
     assert_eq!(err.lines().count(), 1, "{err}");
     assert!(err.contains("--replay"), "{err}");
 }
+
+/// `online` on a sparse map (testMixed55: 1133 cells, 234 Close) shows, while the drones
+/// scan, each live drone's rows still to cover as its territory: at the first decision the
+/// three territories are a partition of the footprint. Once every row is scanned it shows
+/// each drone's share of the Close cells left as its tour: three shares, Close cells only,
+/// each cell in one tour, and the cells left only ever fewer.
+#[test]
+fn online_shows_its_territories_then_the_shared_close_tours() {
+    let text = std::fs::read_to_string("../shared/datasets/oprc_env/nominal/testMixed55.env")
+        .expect("the oprc_env datasets beside the checkout");
+    let env = env(&text);
+    let close: std::collections::BTreeSet<_> = env
+        .patches()
+        .filter(|(_, p)| p.0 == oprc::world::DetailReq::Close)
+        .map(|(q, _)| q)
+        .collect();
+    let mut scenario = Scenario::new(Arc::clone(&env), policy("online", 3), &config(3)).unwrap();
+    scenario.advance();
+    let first = scenario.policy().annotations();
+    let mut cells: Vec<_> = first
+        .iter()
+        .flat_map(|a| match a {
+            Annotation::Territory { cells, .. } => cells.clone(),
+            _ => panic!("only territories before anything is toured: {a:?}"),
+        })
+        .collect();
+    assert_eq!(first.len(), 3);
+    cells.sort_unstable();
+    assert_eq!(cells, env.footprint().positions().to_vec());
+    let mut left = Vec::new();
+    while !scenario.is_over() {
+        scenario.advance();
+        let items = scenario.policy().annotations();
+        if items
+            .iter()
+            .any(|a| matches!(a, Annotation::Territory { .. }))
+        {
+            continue;
+        }
+        let mut toured: Vec<_> = items
+            .iter()
+            .flat_map(|a| match a {
+                Annotation::Path { cells, .. } => cells.clone(),
+                _ => panic!("only tours once the rows are done: {a:?}"),
+            })
+            .collect();
+        if left.is_empty() {
+            assert_eq!(items.len(), 3, "each drone has a share");
+        }
+        assert!(toured.iter().all(|q| close.contains(q)));
+        let n = toured.len();
+        toured.sort_unstable();
+        toured.dedup();
+        assert_eq!(toured.len(), n, "a cell in two tours");
+        assert!(left.last().is_none_or(|&before| n <= before));
+        left.push(n);
+    }
+    // The shares begin with most of the Close cells still to cover and end with a few at
+    // most: the last decision's tours may still hold cells a drone covers on its way to its
+    // last target, with no decision after.
+    assert!(left.first().is_some_and(|&n| n > 100), "{left:?}");
+    assert!(left.last().is_some_and(|&n| n <= 3), "{left:?}");
+}

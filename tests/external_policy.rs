@@ -176,6 +176,12 @@ fn a_timed_out_program_takes_the_processes_it_started_with_it() {
     let worker = "worker = subprocess.Popen(['sleep', '1000'], stdin=subprocess.DEVNULL, \
                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)";
     let pid = pid_after_timeout(worker, "worker.pid");
+    // SIGKILL to the group is delivered asynchronously: on a loaded machine the worker may
+    // still be on its way out for a moment after `oprc` has reaped the program itself.
+    let deadline = std::time::Instant::now() + Duration::from_secs(5);
+    while runs(&pid) && std::time::Instant::now() < deadline {
+        std::thread::sleep(Duration::from_millis(20));
+    }
     assert!(!runs(&pid), "the worker {pid} outlived its scenario");
 }
 

@@ -752,10 +752,40 @@ impl Policy for OnlinePolicy {
     }
 
     /// Once a dense map is handed over: the spanning tree and each drone's remaining tour.
+    /// On a dense map the tree and each drone's tour on it; otherwise each live drone's
+    /// rows still to cover (the one it is on first) as its territory, and its Close tour
+    /// still to fly once it is in tour order.
     fn annotations(&self) -> Vec<Annotation> {
-        self.tree
-            .as_ref()
-            .map_or_else(Vec::new, TourFollower::annotations)
+        if let Some(tree) = &self.tree {
+            return tree.annotations();
+        }
+        let Some(plan) = &self.plan else {
+            return Vec::new();
+        };
+        let mut items = Vec::new();
+        for (k, agent) in plan.agents.iter().enumerate().filter(|(_, a)| a.alive) {
+            let drone = Drone(k as u32 + 1);
+            let territory: Vec<Position> = agent
+                .current
+                .map(|(r, _)| r)
+                .into_iter()
+                .chain(agent.rows.iter().copied())
+                .flat_map(|r| plan.rows[r].cells.iter().copied())
+                .collect();
+            if !territory.is_empty() {
+                items.push(Annotation::Territory {
+                    drone,
+                    cells: territory,
+                });
+            }
+            if agent.toured && !agent.close.is_empty() {
+                items.push(Annotation::Path {
+                    drone,
+                    cells: agent.close.iter().copied().collect(),
+                });
+            }
+        }
+        items
     }
 }
 
