@@ -8,17 +8,17 @@
 //! (3 drones: 4773 against 5170; 17.8 % of `online`'s moves on `testMixed75` covered nothing,
 //! 4.9 % of `mstc`'s).
 //!
-//! The judgement is made once, as soon as the team knows the detail of `sample` cells (those
-//! round the start): a map whose sample is at least `percent` Close is swept by the tree,
-//! any other stays with the lanes, which choose per region. Until then a Close start sweeps
-//! the tree, and so does a Far one as soon as the cells known, a High view's worth at least,
-//! are `percent` Close ([`looks_dense_so_far`]): waiting for the sample cost the 10 dense
-//! nominal maps with a Far start 132 steps each with 3 drones (4909 against `mstc`'s 4777;
-//! now 4803), since the lanes' drones reveal little at first and are elsewhere when the tree
-//! begins, which is then planned from where they are (`mstc::low_sweep_from`). A map dense
-//! round the start and sparse elsewhere is therefore swept Low throughout; the nominal maps
-//! are not like that (their generators are uniform over the map), and `dense_percent=101`
-//! turns the hand-over off.
+//! The judgement is made once, as soon as the team knows the detail of `sample` cells (those round
+//! the start): a map whose sample is at least `percent` Close is swept by the tree, any other stays
+//! with the lanes, which choose per region. Until then a Close start sweeps the tree, and so does a
+//! Far one as soon as the cells known, a High view's worth at least, are `percent` Close
+//! ([`looks_dense_so_far`]): waiting for the sample cost the 10 dense nominal maps with a Far start
+//! 132 steps each with 3 drones (4909 against `mstc`'s 4777; 4803 with this, 4797 with the
+//! ground-travel rows too), since the lanes' drones reveal little at first and are elsewhere when
+//! the tree begins, which is then planned from where they are (`mstc::low_sweep_from`). A map dense
+//! round the start and sparse elsewhere is therefore swept Low throughout; the nominal maps are not
+//! like that (their generators are uniform over the map), and `dense_percent=101` turns the
+//! hand-over off.
 //!
 //! Not paid (3 drones, the 10 dense maps with a Far start; the sparse ones with a Far start in
 //! brackets, 3990.5 scattered and 2280.7 clustered as they are): sweeping the tree from every

@@ -22,11 +22,11 @@
 //!   covers those within 3 cells (it would come back for them at the end: on the dense maps
 //!   those trips were most of the moves that covered nothing); it covers the rest at the end
 //!   with a short tour ([`close_tour`]: nearest neighbour, 2-opt and Or-opt over exact
-//!   ground distances, then kicks that swap two runs of it). Once every drone has scanned its rows, the
-//!   Close cells left are shared out afresh among the drones from where each will be free,
-//!   so that their tours end together ([`team_tours`]): the drones end their scans at
-//!   different times, and before, the first to finish its tour flew across the map to steal
-//!   the tail of another's.
+//!   ground distances, then kicks that swap two runs of it). Once every drone has scanned
+//!   its rows, the Close cells left are shared out afresh among the drones from where each
+//!   will be free, so that their tours end together ([`team_tours`]): the drones end their
+//!   scans at different times, and before, the first to finish its tour flew across the map
+//!   to steal the tail of another's.
 //! - On a sparse map (under 14 % of the cells the team has seen Close), a drone about to scan
 //!   its next row High first covers, on the spot, a small group of Close cells it is passing
 //!   that no other Classified cell lies near ([`isolated`]): the tour's detour to a lone
@@ -649,9 +649,9 @@ fn high_goal(
 
 /// The first cell of the shortest Low path from `at` through the cells of `row` not yet
 /// covered, counting the step from its last cell to `next` (the next row's anchor). A row
-/// has at most five cells, so every order is tried (120 at most). Nearest-cell-first would start a row
-/// in its middle and cross it again, and would pick a lane's last row's exit side blindly
-/// (3 drones on the nominal maps: dense 5356 -> 5334, sparse unchanged).
+/// has at most five cells, so every order is tried (120 at most). Nearest-cell-first would
+/// start a row in its middle and cross it again, and would pick a lane's last row's exit
+/// side blindly (3 drones on the nominal maps: dense 5356 -> 5334, sparse unchanged).
 fn low_goal(
     row: &Row,
     at: DronePosition,

@@ -22,9 +22,10 @@ pub(super) const RUN_GAP: u64 = 30;
 const PASSES: usize = 8;
 
 /// `ids` (rows of `rows`, in walking order) reordered for a drone at `from`, distances by
-/// `d`: runs of rows at most [`RUN_GAP`] apart are kept in order, and the runs are chained nearest-end first
-/// from `from` and then improved by moving single runs (either way round) to wherever they
-/// shorten the jumps most; the given order, improved the same way, when that is shorter.
+/// `d`: runs of rows at most [`RUN_GAP`] apart are kept in order, and the runs are chained
+/// nearest-end first from `from` and then improved by moving single runs (either way round)
+/// to wherever they shorten the jumps most; the given order, improved the same way, when
+/// that is shorter.
 pub(super) fn walk_order(
     rows: &[Row],
     ids: &[usize],
