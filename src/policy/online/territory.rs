@@ -351,8 +351,8 @@ fn chain_segments(rows: Vec<Row>, start: Position, ground: &Ground) -> Vec<Row> 
 /// consecutive rows of another segment (splitting that one there), walked either way, when
 /// that beats where it is (Or-opt, <https://en.wikipedia.org/wiki/Or-opt>). A ragged border
 /// leaves one- and two-row nubs beside a lane, which the chain otherwise reaches with a jump
-/// there and back; a detour from the lane beside them is shorter. The cost is the octile
-/// jumps between row anchors, the chain walked from `start`.
+/// there and back; a detour from the lane beside them is shorter. The cost is the ground
+/// travel estimates of the jumps between row anchors, the chain walked from `start`.
 fn move_segments(chain: &mut Vec<Vec<Row>>, start: Position, ground: &Ground) {
     let head = |s: &[Row]| s[0].anchor();
     let tail = |s: &[Row]| s[s.len() - 1].anchor();
