@@ -355,6 +355,21 @@ fn run_records_them_and_export_draws_them_only_when_asked() {
     assert!(err.contains("--replay"), "{err}");
 }
 
+/// The cells of all `items`, which must be territories (`territory`) or else paths.
+fn cells_of(items: &[Annotation], territory: bool) -> Vec<oprc::world::Position> {
+    items
+        .iter()
+        .flat_map(|a| match (a, territory) {
+            (Annotation::Territory { cells, .. }, true)
+            | (Annotation::Path { cells, .. }, false) => cells.clone(),
+            _ => panic!(
+                "only {} here: {a:?}",
+                if territory { "territories" } else { "paths" }
+            ),
+        })
+        .collect()
+}
+
 /// `online` on a sparse map (testMixed55: 1133 cells, 234 Close) shows, while the drones
 /// scan, each live drone's rows still to cover as its territory: at the first decision the
 /// three territories are a partition of the footprint. Once every row is scanned it shows
@@ -373,13 +388,7 @@ fn online_shows_its_territories_then_the_shared_close_tours() {
     let mut scenario = Scenario::new(Arc::clone(&env), policy("online", 3), &config(3)).unwrap();
     scenario.advance();
     let first = scenario.policy().annotations();
-    let mut cells: Vec<_> = first
-        .iter()
-        .flat_map(|a| match a {
-            Annotation::Territory { cells, .. } => cells.clone(),
-            _ => panic!("only territories before anything is toured: {a:?}"),
-        })
-        .collect();
+    let mut cells = cells_of(&first, true);
     assert_eq!(first.len(), 3);
     cells.sort_unstable();
     assert_eq!(cells, env.footprint().positions().to_vec());
@@ -393,13 +402,7 @@ fn online_shows_its_territories_then_the_shared_close_tours() {
         {
             continue;
         }
-        let mut toured: Vec<_> = items
-            .iter()
-            .flat_map(|a| match a {
-                Annotation::Path { cells, .. } => cells.clone(),
-                _ => panic!("only tours once the rows are done: {a:?}"),
-            })
-            .collect();
+        let mut toured = cells_of(&items, false);
         if left.is_empty() {
             assert_eq!(items.len(), 3, "each drone has a share");
         }
