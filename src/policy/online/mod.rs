@@ -41,7 +41,8 @@
 //!   ([`rebalance`]); with nothing worth splitting it covers the nearest cell left.
 //!
 //! All state is kept between calls and updated only for drones that wait, so a call costs
-//! little; nothing iterates a hash map and nothing is random.
+//! little; nothing iterates a hash map, and the tour kicks draw from a fixed seed, so the
+//! same map and options always give the same flight.
 //!
 //! Measured on the 99 valid maps of `datasets/oprc_env/nominal` (time limit 100000; mean
 //! coverage time, mean ratio to `bound::lower_bound`; dropout over seeds 0..8, since with one
