@@ -631,3 +631,58 @@ fn the_dropout_reference_script_gives_the_perfect_handover_time() {
         "{stdout}"
     );
 }
+
+/// `examples/python/high_scan_headroom.py` replays the commands by the rules: of this
+/// history only the Ascend at 0 and the East moves at 10, 20 and 31 count (a Descend to a busy
+/// drone, a second command in one step and an Ascend when High are rejected, as `oprc verify`
+/// confirms). The three High moves take 30 steps and reveal (2, 0), (3, 0) and (4, 0); at 2.8
+/// steps a cell they would take 8.4, so the one drone would finish at 41 − 21.6 = 19.4.
+#[test]
+fn the_high_scan_headroom_script_counts_only_the_moves_the_rules_accept() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let command = |t: u64, actions: &[Value]| {
+        let commands: Vec<Value> = actions.iter().map(|a| serde_json::json!([1, a])).collect();
+        serde_json::json!({"t": t, "commands": commands})
+    };
+    let ascend = serde_json::json!({"MoveVertical": "Ascend"});
+    let east = serde_json::json!({"MoveCardinal": "East"});
+    let replay = serde_json::json!({
+        "format": "oprc-replay", "version": 1, "environment": "LLLLL\n", "start": [0, 0],
+        "drones": 1, "policy": {"name": "hsfp", "params": {}}, "seed": 0, "dropout": 0.0,
+        "time_limit": 100000,
+        "history": [
+            command(0, std::slice::from_ref(&ascend)),
+            command(5, &[serde_json::json!({"MoveVertical": "Descend"})]),
+            command(10, &[east.clone(), serde_json::json!({"MoveCardinal": "West"})]),
+            command(20, std::slice::from_ref(&east)),
+            command(30, &[ascend.clone(), east.clone()]),
+            command(31, std::slice::from_ref(&east)),
+        ],
+        "failures": [], "result": {"completed": true, "time": 41},
+        "stats": {"decisions": 4, "rejected": 4}
+    });
+    std::fs::create_dir(dir.join("replays")).unwrap();
+    std::fs::write(dir.join("replays/r.json"), replay.to_string()).unwrap();
+    ok(dir, &["verify", "replays/r.json"]);
+    let script =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/python/high_scan_headroom.py");
+    let out = Command::new("python3")
+        .arg(script)
+        .args(["replays", "2.8"])
+        .current_dir(dir)
+        .output()
+        .expect("python3 runs");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        stdout,
+        "1 completed scenarios: mean coverage time 41.0\n\
+         High moves: 30 drone-steps for 3 cells, 10.00 steps a cell\n\
+         High moves at 2.80 steps a cell revealed: mean 19.4\n"
+    );
+}
