@@ -127,6 +127,7 @@
 //! 3795.5; `close_percent` 42 and 60 were worse.
 
 mod close_tour;
+mod cover_walk;
 mod dense;
 mod detour;
 mod ground;
@@ -148,7 +149,7 @@ use crate::world::{
 use super::mstc::low_sweep_from;
 use super::tour_follower::TourFollower;
 use super::{Annotation, PersistentPolicy, Policy};
-use crate::planning::{GroundDistance, octile};
+use crate::planning::{GroundDistance, chebyshev, octile};
 use close_tour::short_tour;
 use ground::Ground;
 use motion::Motion;
@@ -218,6 +219,17 @@ struct Agent {
     toured: bool,
     window: DensityWindow,
     motion: Motion,
+    /// The High walk the drone is following over its next rows ([`scan_goal`]).
+    scan: ScanWalk,
+}
+
+/// A High walk planned over a drone's next rows, followed move by move ([`scan_goal`]).
+#[derive(Clone, Debug, Default)]
+struct ScanWalk {
+    /// Positions still to fly to, last first.
+    moves: Vec<Position>,
+    /// The cells it was planned to see.
+    targets: Vec<Position>,
 }
 
 /// Everything planned for one scenario.
@@ -293,6 +305,7 @@ impl Plan {
                     toured: false,
                     window: DensityWindow::new(params.window),
                     motion: Motion::default(),
+                    scan: ScanWalk::default(),
                 };
                 begin = end;
                 agent
@@ -451,7 +464,7 @@ impl Plan {
                             .take(LOOK_AHEAD)
                             .map(|&n| &self.rows[n])
                             .collect();
-                        high_goal(row, at, &ahead, info)
+                        scan_goal(row, at, &ahead, info, &mut agent.scan)
                     }
                     Mode::Low => {
                         let next = agent.rows.front().map(|&n| self.rows[n].anchor());
@@ -646,6 +659,117 @@ fn high_goal(
         info.get(q) == Some(PatchInfo::Unseen)
     })
     .map(DronePosition::high)
+}
+
+/// Rows further apart than this (a diagonal lane's turn is 38) end the stretch of rows a
+/// High drone plans its walk over ([`scan_goal`]).
+const SCAN_GAP: u64 = 40;
+
+/// Temporary experiment knob.
+fn knob(name: &str, default: u64) -> u64 {
+    static KNOBS: std::sync::OnceLock<Vec<(String, u64)>> = std::sync::OnceLock::new();
+    let knobs = KNOBS.get_or_init(|| {
+        std::env::vars()
+            .filter(|(k, _)| k.starts_with("SCAN_"))
+            .filter_map(|(k, v)| v.parse().ok().map(|v| (k, v)))
+            .collect()
+    });
+    knobs
+        .iter()
+        .find(|(k, _)| k == name)
+        .map_or(default, |&(_, v)| v)
+}
+
+/// At most this many rows in the stretch a High drone plans its walk over.
+const SCAN_ROWS: usize = 6;
+
+/// Expansions of a walk's search before the drone falls back on its row's sight.
+const SCAN_BUDGET: usize = 3000;
+
+/// The next High position of a drone scanning `row`: the first move of the shortest walk
+/// that sees every Unseen cell of the row and of the next rows of `ahead` beside it
+/// ([`cover_walk`]), counting the way on to the first row after them with something Unseen;
+/// the row's own sight ([`high_goal`]) for a drone at Low, far from its rows, or when the
+/// search gives up. `None` when the row has nothing left to see.
+fn scan_goal(
+    row: &Row,
+    at: DronePosition,
+    ahead: &[&Row],
+    info: &EnvironmentInfo,
+    walk: &mut ScanWalk,
+) -> Option<DronePosition> {
+    let unseen = |q: Position| info.get(q) == Some(PatchInfo::Unseen);
+    let mut targets: Vec<Position> = row.cells.iter().copied().filter(|&q| unseen(q)).collect();
+    if targets.is_empty() {
+        return None;
+    }
+    if at.altitude != Altitude::High {
+        walk.moves.clear();
+        return high_goal(row, at, ahead, info);
+    }
+    // The walk planned goes on while the drone is on it and it is still to see this row.
+    if let Some(&next) = walk.moves.last()
+        && chebyshev(at.ground, next) == 1
+        && targets.iter().all(|q| walk.targets.contains(q))
+    {
+        walk.moves.pop();
+        return Some(DronePosition::high(next));
+    }
+    let _ = &walk.targets;
+    walk.moves.clear();
+    let full = if row.along.0 != 0 && row.along.1 != 0 { 5 } else { 3 };
+    if knob("SCAN_IRREG", 0) == 1 && targets.len() == full && chebyshev(at.ground, row.centre) <= 1 {
+        return high_goal(row, at, ahead, info);
+    }
+    let mut last = row.anchor();
+    let mut end = None;
+    for (n, next) in ahead.iter().enumerate() {
+        let cells: Vec<Position> = next.cells.iter().copied().filter(|&q| unseen(q)).collect();
+        if cells.is_empty() {
+            continue;
+        }
+        if n + 1 >= knob("SCAN_ROWS", SCAN_ROWS as u64) as usize
+            || octile(last, next.anchor()) > knob("SCAN_GAP", SCAN_GAP)
+            || targets.len() + cells.len() > cover_walk::MAX_TARGETS
+        {
+            end = Some(next.anchor());
+            break;
+        }
+        last = next.anchor();
+        targets.extend(cells);
+    }
+    if knob("SCAN_OFF", 0) == 1 {
+        return high_goal(row, at, ahead, info);
+    }
+    if targets.iter().all(|&q| octile(at.ground, q) > knob("SCAN_FAR", 60)) {
+        return high_goal(row, at, ahead, info);
+    }
+    if knob("SCAN_DEBUG", 0) == 1 {
+        eprintln!("scan {}", targets.len());
+    }
+    match cover_walk::covering_walk(
+        info.footprint(),
+        at.ground,
+        &targets,
+        end,
+        knob("SCAN_BUDGET", SCAN_BUDGET as u64) as usize,
+    ) {
+        Some(mut moves) if !moves.is_empty() => {
+            let first = moves.remove(0);
+            let keep = knob("SCAN_KEEP", 100) as usize;
+            let keep = (moves.len() * keep).div_ceil(100);
+            moves.truncate(keep);
+            moves.reverse();
+            *walk = ScanWalk { moves, targets };
+            Some(DronePosition::high(first))
+        }
+        r => {
+            if knob("SCAN_DEBUG", 0) == 1 {
+                eprintln!("scanfail {} {:?}", targets.len(), r.map(|m| m.len()));
+            }
+            high_goal(row, at, ahead, info)
+        }
+    }
 }
 
 /// The first cell of the shortest Low path from `at` through the cells of `row` not yet

@@ -771,3 +771,72 @@ mod tests {
         assert_eq!(centres.len(), 11);
     }
 }
+
+#[cfg(test)]
+mod scratch {
+    use super::*;
+    use crate::formats::env_file::parse;
+
+    fn walk_of(footprint: &Footprint, segs: Vec<Vec<Row>>, start: Position) -> (u64, usize) {
+        let mut here = start;
+        let mut rows = Vec::new();
+        for mut s in segs {
+            if octile(here, s[s.len() - 1].anchor()) < octile(here, s[0].anchor()) {
+                s.reverse();
+            }
+            here = s[s.len() - 1].anchor();
+            rows.extend(s);
+        }
+        let n = rows.len();
+        let pieces = vec![rows.iter().collect::<Vec<&Row>>()];
+        (team_high_walk(footprint, &pieces, start), n)
+    }
+
+    #[test]
+    fn scratch_turns() {
+        for size in [24, 48] {
+            let env = parse(&format!("{}\n", "L".repeat(size)).repeat(size)).unwrap();
+            let fp = env.footprint();
+            let ground = Ground::new(fp);
+            for phase in 0..5 {
+                let rows = diagonal_lanes(fp, false, phase);
+                // Tracks: group rows by centre x - y.
+                let mut tracks: Vec<(i32, Vec<Row>)> = Vec::new();
+                for r in rows.clone() {
+                    let k = r.centre.0 - r.centre.1;
+                    match tracks.last_mut() {
+                        Some((kk, v)) if *kk == k => v.push(r),
+                        _ => tracks.push((k, vec![r])),
+                    }
+                }
+                let st = (0, size as i32 - 1);
+                let chained = chain_segments(rows.clone(), st, &ground);
+                let pieces = vec![chained.iter().collect::<Vec<&Row>>()];
+                let now = team_high_walk(fp, &pieces, st);
+                let segs: Vec<usize> = chained.windows(2).filter(|w| octile(w[0].centre, w[1].centre) > 14).map(|w| octile(w[0].centre, w[1].centre) as usize).collect();
+                eprintln!("chained jumps {segs:?}");
+                let plainrows: Vec<Row> = tracks.iter().flat_map(|(_, v)| v.clone()).collect();
+                let segs: Vec<usize> = plainrows.windows(2).filter(|w| octile(w[0].centre, w[1].centre) > 14).map(|w| octile(w[0].centre, w[1].centre) as usize).collect();
+                eprintln!("plain jumps {segs:?}");
+                // Converging: k < 0 increasing from the top-left, then k > 0 decreasing.
+                let mut neg: Vec<Vec<Row>> =
+                    tracks.iter().filter(|(k, _)| *k < 0).map(|(_, v)| v.clone()).collect();
+                let mut pos: Vec<Vec<Row>> =
+                    tracks.iter().filter(|(k, _)| *k >= 0).map(|(_, v)| v.clone()).collect();
+                pos.reverse();
+                let mut conv = Vec::new();
+                conv.append(&mut pos);
+                conv.append(&mut neg.drain(..).rev().collect());
+                let (c, _) = walk_of(fp, conv, (size as i32 - 1, 0));
+                let plain: Vec<Vec<Row>> = tracks.iter().map(|(_, v)| v.clone()).collect();
+                let (p, _) = walk_of(fp, plain, (0, size as i32 - 1));
+                eprintln!(
+                    "size {size} phase {phase}: chained {now} plain {p} converging {c} per cell {:.2} {:.2} {:.2}",
+                    now as f64 / (size * size) as f64,
+                    p as f64 / (size * size) as f64,
+                    c as f64 / (size * size) as f64
+                );
+            }
+        }
+    }
+}
