@@ -179,7 +179,7 @@ fn online_three_drone_coverage_time_on_the_sample_is_unchanged() {
         .iter()
         .map(|name| run(&load(&nominal(name)), &config(3)).time)
         .sum();
-    assert_eq!(total, 33212);
+    assert_eq!(total, 32990);
 }
 
 /// On a dense map whose start is Close, `online` sweeps the `mstc` tree from the first step
@@ -211,7 +211,7 @@ fn online_changes_course_when_the_first_cells_contradict_the_start() {
     assert_eq!(run(&dense, &config(3)).time, 3800);
     assert_eq!(run_policy(&dense, &config(3), lanes_only()).time, 5302);
     let sparse = load(&nominal("testMixed29.env"));
-    assert_eq!(run(&sparse, &config(3)).time, 2142);
+    assert_eq!(run(&sparse, &config(3)).time, 1984);
     let mstc = run_policy(&sparse, &config(3), PolicySpec::named("mstc"));
     assert_eq!(mstc.time, 3300);
 }
@@ -225,7 +225,7 @@ fn online_covers_lone_close_groups_on_the_spot_unless_told_not_to() {
     assert_eq!(run(&env, &config(3)).time, 1688);
     let mut never = PolicySpec::named("online");
     never.params.insert("isolated_percent".into(), 0.into());
-    assert_eq!(run_policy(&env, &config(3), never).time, 1920);
+    assert_eq!(run_policy(&env, &config(3), never).time, 1868);
 }
 
 #[test]

@@ -52,46 +52,49 @@ pub(super) fn covering_walk(
     };
     let place = |i: usize| -> Position { (x0 + i as i32 % w, y0 + i as i32 / w) };
     let end_cost = |p: Position| end.map_or(0, |e| octile(p, e));
-    // What each place sees of the targets, and per target and place the least cost of
-    // reaching some place that sees it and going on to the end from there.
+    // What each place sees of the targets.
     let mut sees = vec![0u32; n];
-    let mut to_see = vec![u64::MAX; targets.len() * n];
     for (t, &(tx, ty)) in targets.iter().enumerate() {
-        let seers: Vec<usize> = (-1..=1)
+        let mut seen = false;
+        for s in (-1..=1)
             .flat_map(|dy| (-1..=1).map(move |dx| (tx + dx, ty + dy)))
             .filter_map(local)
-            .collect();
-        if seers.is_empty() {
+        {
+            sees[s] |= 1 << t;
+            seen = true;
+        }
+        if !seen {
             return None;
         }
-        for &s in &seers {
-            sees[s] |= 1 << t;
-        }
-        for (i, cost) in to_see[t * n..(t + 1) * n].iter_mut().enumerate() {
-            *cost = seers
-                .iter()
-                .map(|&s| octile(place(i), place(s)) + end_cost(place(s)))
-                .min()
-                .unwrap_or(u64::MAX);
-        }
     }
+    // From a place that sees a target, the end is at most one diagonal step nearer than
+    // from the target itself.
+    let on_from: Vec<u64> = targets
+        .iter()
+        .map(|&t| end_cost(t).saturating_sub(14))
+        .collect();
     let full: u32 = if targets.len() == 32 {
         u32::MAX
     } else {
         (1 << targets.len()) - 1
     };
-    // A lower bound on the rest: the farthest target still unseen, by way of a place that
-    // sees it, and on to the end.
+    // A lower bound on the rest: the farthest target still unseen, to the nearest place
+    // that could see it, and on to the end from there.
     let estimate = |i: usize, mask: u32| -> u64 {
+        let p = place(i);
         if mask == full {
-            return end_cost(place(i));
+            return end_cost(p);
         }
         let mut rest = full & !mask;
         let mut worst = 0;
         while rest != 0 {
             let t = rest.trailing_zeros() as usize;
             rest &= rest - 1;
-            worst = worst.max(to_see[t * n + i]);
+            let (dx, dy) = (
+                ((p.0 - targets[t].0).abs() - 1).max(0),
+                ((p.1 - targets[t].1).abs() - 1).max(0),
+            );
+            worst = worst.max(octile((0, 0), (dx, dy)) + on_from[t]);
         }
         worst
     };
@@ -137,11 +140,7 @@ pub(super) fn covering_walk(
             }
             best.insert((j, m2), g2);
             nodes.push((j, m2, k));
-            open.push((
-                Reverse(g2 + estimate(j, m2)),
-                g2,
-                Reverse(nodes.len() - 1),
-            ));
+            open.push((Reverse(g2 + estimate(j, m2)), g2, Reverse(nodes.len() - 1)));
         }
     }
     None
@@ -181,8 +180,14 @@ mod tests {
         let env = parse(&"LLLLLLLLLL\n".repeat(5)).unwrap();
         // (0, 0) and (8, 4): one diagonal step to (1, 1) sees the first, then (8, 3) the
         // second, 14 + 78 steps, and the end at (9, 2) is one diagonal step on.
-        let walk = covering_walk(env.footprint(), (0, 2), &[(0, 0), (8, 4)], Some((9, 2)), 10_000)
-            .unwrap();
+        let walk = covering_walk(
+            env.footprint(),
+            (0, 2),
+            &[(0, 0), (8, 4)],
+            Some((9, 2)),
+            10_000,
+        )
+        .unwrap();
         let cost: u64 = std::iter::once((0, 2))
             .chain(walk.iter().copied())
             .collect::<Vec<_>>()
@@ -209,9 +214,15 @@ mod tests {
     fn too_many_targets_or_too_small_a_budget_give_none() {
         let env = parse(&"LLLLLLLLLL\n".repeat(10)).unwrap();
         let all: Vec<Position> = env.footprint().positions().to_vec();
-        assert_eq!(covering_walk(env.footprint(), (0, 0), &all, None, 1000), None);
+        assert_eq!(
+            covering_walk(env.footprint(), (0, 0), &all, None, 1000),
+            None
+        );
         let corners = [(0, 9), (9, 9), (9, 0)];
-        assert_eq!(covering_walk(env.footprint(), (0, 0), &corners, None, 1), None);
+        assert_eq!(
+            covering_walk(env.footprint(), (0, 0), &corners, None, 1),
+            None
+        );
         assert!(covering_walk(env.footprint(), (0, 0), &corners, None, 100_000).is_some());
     }
 }

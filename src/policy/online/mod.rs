@@ -223,15 +223,6 @@ struct Agent {
     scan: ScanWalk,
 }
 
-/// A High walk planned over a drone's next rows, followed move by move ([`scan_goal`]).
-#[derive(Clone, Debug, Default)]
-struct ScanWalk {
-    /// Positions still to fly to, last first.
-    moves: Vec<Position>,
-    /// The cells it was planned to see.
-    targets: Vec<Position>,
-}
-
 /// Everything planned for one scenario.
 #[derive(Clone, Debug)]
 struct Plan {
@@ -661,36 +652,46 @@ fn high_goal(
     .map(DronePosition::high)
 }
 
-/// Rows further apart than this (a diagonal lane's turn is 38) end the stretch of rows a
-/// High drone plans its walk over ([`scan_goal`]).
-const SCAN_GAP: u64 = 40;
+/// Rows further apart than this end the stretch of rows a High drone plans its walk over
+/// ([`scan_goal`]; 3 drones 3563.7 with 40, a diagonal lane's turn, 3559.6 with 60, 3557.1
+/// with 80, the same with 120 or no limit, then the walk's search is cut short more often).
+const SCAN_GAP: u64 = 80;
 
-/// Temporary experiment knob.
-fn knob(name: &str, default: u64) -> u64 {
-    static KNOBS: std::sync::OnceLock<Vec<(String, u64)>> = std::sync::OnceLock::new();
-    let knobs = KNOBS.get_or_init(|| {
-        std::env::vars()
-            .filter(|(k, _)| k.starts_with("SCAN_"))
-            .filter_map(|(k, v)| v.parse().ok().map(|v| (k, v)))
-            .collect()
-    });
-    knobs
-        .iter()
-        .find(|(k, _)| k == name)
-        .map_or(default, |&(_, v)| v)
-}
-
-/// At most this many rows in the stretch a High drone plans its walk over.
+/// At most this many rows in the stretch a High drone plans its walk over (3 drones 3554.2
+/// with 5, 3561.2 with 8 against 3553.7 with 6).
 const SCAN_ROWS: usize = 6;
 
-/// Expansions of a walk's search before the drone falls back on its row's sight.
+/// Expansions of a walk's search before the drone falls back on its row's sight (a plan
+/// takes 52 on average on the nominal maps; 10000 gave the same figures).
 const SCAN_BUDGET: usize = 3000;
 
-/// The next High position of a drone scanning `row`: the first move of the shortest walk
-/// that sees every Unseen cell of the row and of the next rows of `ahead` beside it
-/// ([`cover_walk`]), counting the way on to the first row after them with something Unseen;
-/// the row's own sight ([`high_goal`]) for a drone at Low, far from its rows, or when the
-/// search gives up. `None` when the row has nothing left to see.
+/// A drone whose targets all lie further than this (in steps) flies to its row's sight;
+/// the walk's search would cover the whole way there.
+const SCAN_REACH: u64 = 60;
+
+/// A High walk planned over a drone's next rows, followed move by move ([`scan_goal`]).
+#[derive(Clone, Debug, Default)]
+struct ScanWalk {
+    /// Positions still to fly to, last first.
+    moves: Vec<Position>,
+    /// The cells it was planned to see.
+    targets: Vec<Position>,
+}
+
+/// The next High position of a drone scanning `row`. A whole diagonal row in front of the
+/// drone (five Unseen cells, its centre a move away) is seen from its sight ([`high_goal`]);
+/// otherwise (a row clipped by the border or partly seen, a lane's turn, a cardinal lane)
+/// the drone plans the shortest walk that sees every Unseen
+/// cell of the row and of its next rows in `ahead` ([`SCAN_ROWS`], no two more than
+/// [`SCAN_GAP`] apart), counting the way on to the first row after them with something
+/// Unseen ([`cover_walk`]), and flies the first half of it before planning again. At Low,
+/// far from its rows, or where the search gives up, it flies to the row's sight. `None`
+/// when the row has nothing left to see.
+///
+/// Measured on the nominal maps (3 drones, mean coverage time): 3568.1 -> 3553.7. The walk
+/// re-planned after every move instead: 3575.8, as the plan changed its mind and drones
+/// went back and forth (one for 1500 steps on `testMixed73`); flown to its end 3556.5,
+/// 30 % of it 3557.1; planned on whole rows too 3556.8.
 fn scan_goal(
     row: &Row,
     at: DronePosition,
@@ -715,10 +716,10 @@ fn scan_goal(
         walk.moves.pop();
         return Some(DronePosition::high(next));
     }
-    let _ = &walk.targets;
     walk.moves.clear();
-    let full = if row.along.0 != 0 && row.along.1 != 0 { 5 } else { 3 };
-    if knob("SCAN_IRREG", 0) == 1 && targets.len() == full && chebyshev(at.ground, row.centre) <= 1 {
+    // A whole diagonal row in front: the step onto its centre sees its five cells.
+    let diagonal = row.along.0 != 0 && row.along.1 != 0;
+    if diagonal && targets.len() == 5 && chebyshev(at.ground, row.centre) <= 1 {
         return high_goal(row, at, ahead, info);
     }
     let mut last = row.anchor();
@@ -728,8 +729,8 @@ fn scan_goal(
         if cells.is_empty() {
             continue;
         }
-        if n + 1 >= knob("SCAN_ROWS", SCAN_ROWS as u64) as usize
-            || octile(last, next.anchor()) > knob("SCAN_GAP", SCAN_GAP)
+        if n + 1 >= SCAN_ROWS
+            || octile(last, next.anchor()) > SCAN_GAP
             || targets.len() + cells.len() > cover_walk::MAX_TARGETS
         {
             end = Some(next.anchor());
@@ -738,37 +739,20 @@ fn scan_goal(
         last = next.anchor();
         targets.extend(cells);
     }
-    if knob("SCAN_OFF", 0) == 1 {
+    if targets.iter().all(|&q| octile(at.ground, q) > SCAN_REACH) {
         return high_goal(row, at, ahead, info);
     }
-    if targets.iter().all(|&q| octile(at.ground, q) > knob("SCAN_FAR", 60)) {
-        return high_goal(row, at, ahead, info);
-    }
-    if knob("SCAN_DEBUG", 0) == 1 {
-        eprintln!("scan {}", targets.len());
-    }
-    match cover_walk::covering_walk(
-        info.footprint(),
-        at.ground,
-        &targets,
-        end,
-        knob("SCAN_BUDGET", SCAN_BUDGET as u64) as usize,
-    ) {
+    match cover_walk::covering_walk(info.footprint(), at.ground, &targets, end, SCAN_BUDGET) {
         Some(mut moves) if !moves.is_empty() => {
             let first = moves.remove(0);
-            let keep = knob("SCAN_KEEP", 100) as usize;
-            let keep = (moves.len() * keep).div_ceil(100);
-            moves.truncate(keep);
+            // The second half is planned again from where the first ends, with the rows
+            // after the stretch in view.
+            moves.truncate(moves.len().div_ceil(2));
             moves.reverse();
             *walk = ScanWalk { moves, targets };
             Some(DronePosition::high(first))
         }
-        r => {
-            if knob("SCAN_DEBUG", 0) == 1 {
-                eprintln!("scanfail {} {:?}", targets.len(), r.map(|m| m.len()));
-            }
-            high_goal(row, at, ahead, info)
-        }
+        _ => high_goal(row, at, ahead, info),
     }
 }
 
@@ -920,5 +904,70 @@ impl PersistentPolicy for OnlinePolicy {
         self.plan = None;
         self.tree = None;
         self.judged = false;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::formats::env_file::parse;
+
+    /// The column of a 3-tall strip at `x`: a row of an East–West lane.
+    fn column(x: i32) -> Row {
+        Row {
+            cells: vec![(x, 0), (x, 1), (x, 2)],
+            centre: (x, 1),
+            along: (1, 0),
+        }
+    }
+
+    #[test]
+    fn a_high_drone_flies_the_first_half_of_its_walk_then_plans_again() {
+        let env = parse(&"LLLLLLLLLL\n".repeat(3)).unwrap();
+        let mut info = EnvironmentInfo::unseen(env.shared_footprint());
+        let at = DronePosition::high((0, 1));
+        info.observe(&env, at);
+        let rows: Vec<Row> = (2..10).map(column).collect();
+        let ahead: Vec<&Row> = rows[1..].iter().collect();
+        let mut walk = ScanWalk::default();
+        // Six rows (x = 2..=7) are planned: six moves East, the last over x = 6, with the
+        // way on to x = 8 counted. The first is flown now, the next three kept.
+        let goal = scan_goal(&rows[0], at, &ahead, &info, &mut walk);
+        assert_eq!(goal, Some(DronePosition::high((1, 1))));
+        assert_eq!(walk.moves, vec![(4, 1), (3, 1), (2, 1)]);
+        assert_eq!(walk.targets.len(), 18);
+        // Over (1, 1) the row x = 2 is seen; the next row follows the walk.
+        let at = DronePosition::high((1, 1));
+        info.observe(&env, at);
+        assert_eq!(scan_goal(&rows[0], at, &ahead, &info, &mut walk), None);
+        let goal = scan_goal(&rows[1], at, &ahead[1..], &info, &mut walk);
+        assert_eq!(goal, Some(DronePosition::high((2, 1))));
+        assert_eq!(walk.moves, vec![(4, 1), (3, 1)]);
+        // A drone that is not where the walk goes plans afresh (here at Low: the row's
+        // own sight, and the walk is dropped).
+        let low = DronePosition::low((1, 1));
+        let goal = scan_goal(&rows[1], low, &ahead[1..], &info, &mut walk);
+        assert_eq!(goal, high_goal(&rows[1], low, &ahead[1..], &info));
+        assert!(walk.moves.is_empty());
+    }
+
+    #[test]
+    fn a_whole_diagonal_row_in_front_is_seen_from_its_centre() {
+        let env = parse(&"LLLLLLL\n".repeat(7)).unwrap();
+        let mut info = EnvironmentInfo::unseen(env.shared_footprint());
+        let at = DronePosition::high((2, 2));
+        info.observe(&env, at);
+        let row = Row {
+            cells: vec![(2, 4), (3, 4), (4, 4), (4, 3), (4, 2)],
+            centre: (3, 3),
+            along: (1, 1),
+        };
+        let mut walk = ScanWalk::default();
+        let goal = scan_goal(&row, at, &[], &info, &mut walk);
+        assert_eq!(goal, Some(DronePosition::high((3, 3))));
+        assert!(
+            walk.moves.is_empty() && walk.targets.is_empty(),
+            "no walk planned"
+        );
     }
 }
