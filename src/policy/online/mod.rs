@@ -15,7 +15,10 @@
 //!   whichever end is nearer the start.
 //! - Row by row, a drone scans High or sweeps Low, from the Close density in its recent
 //!   window ([`strategy`]); before anything is known, from whether its start cell is Close.
-//!   A Low drone covers a row's cells in the shortest order, ending beside the next row.
+//!   A Low drone covers a row's cells in the shortest order, ending beside the next row. A
+//!   High one steps onto the centre of a whole diagonal row in front of it; elsewhere (a row
+//!   clipped by the border or partly seen, a lane's turn) it plans the shortest walk that
+//!   sees its next few rows at once ([`cover_walk`]) and flies half of it before planning again.
 //!   Before a jump to a row that is not beside the last one, a drone orders the rows it has
 //!   left afresh from where it is ([`order`]): the greedy walk leaves runs behind.
 //!   Close cells it classifies from High join its own list. When it turns to Low it first
@@ -50,13 +53,13 @@
 //!
 //! | drones | dropout 0 (seed 0) | dropout 0.0005 (seeds 0..8) |
 //! |---|---|---|
-//! | 1 | 10094, 1.62 | 10094, 1.62 (no failure can happen) |
-//! | 3 | 3568, 1.76 | 6333, 3.00 |
-//! | 8 | 1587, 1.90 | 1759, 2.07 |
+//! | 1 | 10080, 1.62 | 10080, 1.62 (no failure can happen) |
+//! | 3 | 3554, 1.75 | 6310, 2.98 |
+//! | 8 | 1584, 1.90 | 1756, 2.07 |
 //!
-//! Every run completes. With 3 drones the ratio is 2.13 on the 37 scattered sparse maps
-//! (Bernoulli, about 20 % Close; mean 3821), 1.81 on the 33 clustered ones (under 16 % Close,
-//! a few small clusters far apart; mean 2220) and 1.21 on the 29 dense ones (mean 4780, swept
+//! Every run completes. With 3 drones the ratio is 2.12 on the 37 scattered sparse maps
+//! (Bernoulli, about 20 % Close; mean 3790), 1.81 on the 33 clustered ones (under 16 % Close,
+//! a few small clusters far apart; mean 2212) and 1.21 on the 29 dense ones (mean 4780, swept
 //! by the tree; `mstc` 4773: the 10 dense maps with a Far start pay for their first moves on
 //! the lanes, 4797 against 4777, where waiting for the 30-cell sample cost 4909). Step by
 //! step (3 drones, mean, ratio): 3941.6, 1.98 -> 3839.8, 1.95
@@ -84,8 +87,20 @@
 //! - the dense and tour steps together 3604.8, 1.78; all three 3567.7, 1.757 (1 drone
 //!   10092.0, 8 drones 1588.9; dropout 0.0005 with 3 drones 6331.3 and with 8 1761.4);
 //!   with the tour kicks drawn from `world::rng` instead of a hand-written generator,
-//!   **3568.1, 1.757** (1 drone 10094.0, 8 drones 1586.9; dropout 0.0005 with 3 drones
+//!   3568.1, 1.757 (1 drone 10094.0, 8 drones 1586.9; dropout 0.0005 with 3 drones
 //!   6333.1 and with 8 1759.1).
+//!
+//! Then the High walk planned over a drone's next rows where its row's own sight is not one
+//! step ahead ([`scan_goal`], [`cover_walk`]): **3553.7, 1.749** (1 drone 10079.8, 8 drones
+//! 1584.3; dropout 0.0005 with 3 drones 6310.4 and with 8 1756.1; the scattered maps 3821 ->
+//! 3790, the clustered 2220 -> 2212). High steps per cell revealed (3 drones) 3.89 -> 3.84 on
+//! the scattered maps, 3.96 -> 3.94 on the clustered ones; High moves that reveal nothing
+//! 24228 -> 20944 drone-steps on the scattered maps. Half of the High time still goes to
+//! moves that see fewer than five new cells, most of it along the border: on the scattered
+//! maps a High position whose view leaves the footprint costs 7.3 steps per cell it reveals
+//! (28 % of the High time), one whose view is inside but within a cell of the border 3.8,
+//! one further in 3.0. A batch of the 99 maps with 3 drones (median of 3, a loaded machine)
+//! 1.26 s -> 1.44 s of wall time (2.41 s -> 2.59 s of CPU).
 //!
 //! Measured on the scattered maps before the shared tours, from a log of every action
 //! (3 drones): 41 % of the drones' time went to their own tours (17.7 steps per Close
