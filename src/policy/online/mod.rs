@@ -706,7 +706,14 @@ struct ScanWalk {
 /// Measured on the nominal maps (3 drones, mean coverage time): 3568.1 -> 3553.7. The walk
 /// re-planned after every move instead: 3575.8, as the plan changed its mind and drones
 /// went back and forth (one for 1500 steps on `testMixed73`); flown to its end 3556.5,
-/// 30 % of it 3557.1; planned on whole rows too 3556.8.
+/// 30 % of it 3557.1; planned on whole rows too 3556.8; only rows with something Unseen
+/// counted towards [`SCAN_ROWS`] 3555.1; ties between walks of one length broken towards
+/// the one over more Unseen cells 3558.7 to 3560.1; the walk ending at the next row's first
+/// or middle Unseen cell instead of its anchor 3553.4 and 3554.2; a search box 1 or 4 cells
+/// beyond the targets instead of 2, 3554.0 and 3553.6; [`territory`]'s cardinal margin 5 or
+/// 20 instead of 10, 3553.5 and 3553.7. Left out too: sweeping Low the rows in thin parts
+/// of the footprint (every cell with at most 3, 4 or 5 footprint cells in its 3×3), which
+/// a High drone flies there and back seeing little: 3601.9, 3621.5, 3655.3.
 fn scan_goal(
     row: &Row,
     at: DronePosition,
