@@ -99,8 +99,8 @@
 //! moves that see fewer than five new cells, most of it along the border: on the scattered
 //! maps a High position whose view leaves the footprint costs 7.3 steps per cell it reveals
 //! (28 % of the High time), one whose view is inside but within a cell of the border 3.8,
-//! one further in 3.0. A batch of the 99 maps with 3 drones (median of 3, a loaded machine)
-//! 1.26 s -> 1.44 s of wall time (2.41 s -> 2.59 s of CPU).
+//! one further in 3.0. A batch of the 99 maps with 3 drones (median of 3) 1.25 s -> 1.34 s
+//! of wall time (2.38 s -> 2.55 s of CPU).
 //!
 //! Measured on the scattered maps before the shared tours, from a log of every action
 //! (3 drones): 41 % of the drones' time went to their own tours (17.7 steps per Close
