@@ -15,7 +15,10 @@
 //!   whichever end is nearer the start.
 //! - Row by row, a drone scans High or sweeps Low, from the Close density in its recent
 //!   window ([`strategy`]); before anything is known, from whether its start cell is Close.
-//!   A Low drone covers a row's cells in the shortest order, ending beside the next row.
+//!   A Low drone covers a row's cells in the shortest order, ending beside the next row. A
+//!   High one steps onto the centre of a whole diagonal row in front of it; elsewhere (a row
+//!   clipped by the border or partly seen, a lane's turn) it plans the shortest walk that
+//!   sees its next few rows at once ([`cover_walk`]) and flies half of it before planning again.
 //!   Before a jump to a row that is not beside the last one, a drone orders the rows it has
 //!   left afresh from where it is ([`order`]): the greedy walk leaves runs behind.
 //!   Close cells it classifies from High join its own list. When it turns to Low it first
@@ -50,13 +53,13 @@
 //!
 //! | drones | dropout 0 (seed 0) | dropout 0.0005 (seeds 0..8) |
 //! |---|---|---|
-//! | 1 | 10094, 1.62 | 10094, 1.62 (no failure can happen) |
-//! | 3 | 3568, 1.76 | 6333, 3.00 |
-//! | 8 | 1587, 1.90 | 1759, 2.07 |
+//! | 1 | 10080, 1.62 | 10080, 1.62 (no failure can happen) |
+//! | 3 | 3554, 1.75 | 6310, 2.98 |
+//! | 8 | 1584, 1.90 | 1756, 2.07 |
 //!
-//! Every run completes. With 3 drones the ratio is 2.13 on the 37 scattered sparse maps
-//! (Bernoulli, about 20 % Close; mean 3821), 1.81 on the 33 clustered ones (under 16 % Close,
-//! a few small clusters far apart; mean 2220) and 1.21 on the 29 dense ones (mean 4780, swept
+//! Every run completes. With 3 drones the ratio is 2.12 on the 37 scattered sparse maps
+//! (Bernoulli, about 20 % Close; mean 3790), 1.81 on the 33 clustered ones (under 16 % Close,
+//! a few small clusters far apart; mean 2212) and 1.21 on the 29 dense ones (mean 4780, swept
 //! by the tree; `mstc` 4773: the 10 dense maps with a Far start pay for their first moves on
 //! the lanes, 4797 against 4777, where waiting for the 30-cell sample cost 4909). Step by
 //! step (3 drones, mean, ratio): 3941.6, 1.98 -> 3839.8, 1.95
@@ -84,8 +87,20 @@
 //! - the dense and tour steps together 3604.8, 1.78; all three 3567.7, 1.757 (1 drone
 //!   10092.0, 8 drones 1588.9; dropout 0.0005 with 3 drones 6331.3 and with 8 1761.4);
 //!   with the tour kicks drawn from `world::rng` instead of a hand-written generator,
-//!   **3568.1, 1.757** (1 drone 10094.0, 8 drones 1586.9; dropout 0.0005 with 3 drones
+//!   3568.1, 1.757 (1 drone 10094.0, 8 drones 1586.9; dropout 0.0005 with 3 drones
 //!   6333.1 and with 8 1759.1).
+//!
+//! Then the High walk planned over a drone's next rows where its row's own sight is not one
+//! step ahead ([`scan_goal`], [`cover_walk`]): **3553.7, 1.749** (1 drone 10079.8, 8 drones
+//! 1584.3; dropout 0.0005 with 3 drones 6310.4 and with 8 1756.1; the scattered maps 3821 ->
+//! 3790, the clustered 2220 -> 2212). High steps per cell revealed (3 drones) 3.89 -> 3.84 on
+//! the scattered maps, 3.96 -> 3.94 on the clustered ones; High moves that reveal nothing
+//! 24228 -> 20944 drone-steps on the scattered maps. Half of the High time still goes to
+//! moves that see fewer than five new cells, most of it along the border: on the scattered
+//! maps a High position whose view leaves the footprint costs 7.3 steps per cell it reveals
+//! (28 % of the High time), one whose view is inside but within a cell of the border 3.8,
+//! one further in 3.0. A batch of the 99 maps with 3 drones (median of 3) 1.25 s -> 1.34 s
+//! of wall time (2.38 s -> 2.55 s of CPU).
 //!
 //! Measured on the scattered maps before the shared tours, from a log of every action
 //! (3 drones): 41 % of the drones' time went to their own tours (17.7 steps per Close
@@ -127,6 +142,7 @@
 //! 3795.5; `close_percent` 42 and 60 were worse.
 
 mod close_tour;
+mod cover_walk;
 mod dense;
 mod detour;
 mod ground;
@@ -148,7 +164,7 @@ use crate::world::{
 use super::mstc::low_sweep_from;
 use super::tour_follower::TourFollower;
 use super::{Annotation, PersistentPolicy, Policy};
-use crate::planning::{GroundDistance, octile};
+use crate::planning::{GroundDistance, chebyshev, octile};
 use close_tour::short_tour;
 use ground::Ground;
 use motion::Motion;
@@ -218,6 +234,8 @@ struct Agent {
     toured: bool,
     window: DensityWindow,
     motion: Motion,
+    /// The High walk the drone is following over its next rows ([`scan_goal`]).
+    scan: ScanWalk,
 }
 
 /// Everything planned for one scenario.
@@ -293,6 +311,7 @@ impl Plan {
                     toured: false,
                     window: DensityWindow::new(params.window),
                     motion: Motion::default(),
+                    scan: ScanWalk::default(),
                 };
                 begin = end;
                 agent
@@ -451,7 +470,7 @@ impl Plan {
                             .take(LOOK_AHEAD)
                             .map(|&n| &self.rows[n])
                             .collect();
-                        high_goal(row, at, &ahead, info)
+                        scan_goal(row, at, &ahead, info, &mut agent.scan)
                     }
                     Mode::Low => {
                         let next = agent.rows.front().map(|&n| self.rows[n].anchor());
@@ -648,6 +667,117 @@ fn high_goal(
     .map(DronePosition::high)
 }
 
+/// Rows further apart than this end the stretch of rows a High drone plans its walk over
+/// ([`scan_goal`]; 3 drones 3563.7 with 40, a diagonal lane's turn, 3559.6 with 60, 3557.1
+/// with 80, the same with 120 or no limit, then the walk's search is cut short more often).
+const SCAN_GAP: u64 = 80;
+
+/// At most this many rows in the stretch a High drone plans its walk over (3 drones 3554.2
+/// with 5, 3561.2 with 8 against 3553.7 with 6).
+const SCAN_ROWS: usize = 6;
+
+/// Expansions of a walk's search before the drone falls back on its row's sight (a plan
+/// takes 52 on average on the nominal maps; 10000 gave the same figures).
+const SCAN_BUDGET: usize = 3000;
+
+/// A drone whose targets all lie further than this (in steps) flies to its row's sight;
+/// the walk's search would cover the whole way there.
+const SCAN_REACH: u64 = 60;
+
+/// A High walk planned over a drone's next rows, followed move by move ([`scan_goal`]).
+#[derive(Clone, Debug, Default)]
+struct ScanWalk {
+    /// Positions still to fly to, last first.
+    moves: Vec<Position>,
+    /// The cells it was planned to see.
+    targets: Vec<Position>,
+}
+
+/// The next High position of a drone scanning `row`. A whole diagonal row in front of the
+/// drone (five Unseen cells, its centre a move away) is seen from its sight ([`high_goal`]);
+/// otherwise (a row clipped by the border or partly seen, a lane's turn, a cardinal lane)
+/// the drone plans the shortest walk that sees every Unseen
+/// cell of the row and of its next rows in `ahead` ([`SCAN_ROWS`], no two more than
+/// [`SCAN_GAP`] apart), counting the way on to the first row after them with something
+/// Unseen ([`cover_walk`]), and flies the first half of it before planning again. At Low,
+/// far from its rows, or where the search gives up, it flies to the row's sight. `None`
+/// when the row has nothing left to see.
+///
+/// Measured on the nominal maps (3 drones, mean coverage time): 3568.1 -> 3553.7. The walk
+/// re-planned after every move instead: 3575.8, as the plan changed its mind and drones
+/// went back and forth (one for 1500 steps on `testMixed73`); flown to its end 3556.5,
+/// 30 % of it 3557.1; planned on whole rows too 3556.8; only rows with something Unseen
+/// counted towards [`SCAN_ROWS`] 3555.1; ties between walks of one length broken towards
+/// the one over more Unseen cells 3558.7 to 3560.1; the walk ending at the next row's first
+/// or middle Unseen cell instead of its anchor 3553.4 and 3554.2; a search box 1 or 4 cells
+/// beyond the targets instead of 2, 3554.0 and 3553.6; [`territory`]'s cardinal margin 5 or
+/// 20 instead of 10, 3553.5 and 3553.7. Left out too: sweeping Low the rows in thin parts
+/// of the footprint (every cell with at most 3, 4 or 5 footprint cells in its 3×3), which
+/// a High drone flies there and back seeing little: 3601.9, 3621.5, 3655.3.
+fn scan_goal(
+    row: &Row,
+    at: DronePosition,
+    ahead: &[&Row],
+    info: &EnvironmentInfo,
+    walk: &mut ScanWalk,
+) -> Option<DronePosition> {
+    let unseen = |q: Position| info.get(q) == Some(PatchInfo::Unseen);
+    let mut targets: Vec<Position> = row.cells.iter().copied().filter(|&q| unseen(q)).collect();
+    if targets.is_empty() {
+        return None;
+    }
+    if at.altitude != Altitude::High {
+        walk.moves.clear();
+        return high_goal(row, at, ahead, info);
+    }
+    // The walk planned goes on while the drone is on it and it is still to see this row.
+    if let Some(&next) = walk.moves.last()
+        && chebyshev(at.ground, next) == 1
+        && targets.iter().all(|q| walk.targets.contains(q))
+    {
+        walk.moves.pop();
+        return Some(DronePosition::high(next));
+    }
+    walk.moves.clear();
+    // A whole diagonal row in front: the step onto its centre sees its five cells.
+    let diagonal = row.along.0 != 0 && row.along.1 != 0;
+    if diagonal && targets.len() == 5 && chebyshev(at.ground, row.centre) <= 1 {
+        return high_goal(row, at, ahead, info);
+    }
+    let mut last = row.anchor();
+    let mut end = None;
+    for (n, next) in ahead.iter().enumerate() {
+        let cells: Vec<Position> = next.cells.iter().copied().filter(|&q| unseen(q)).collect();
+        if cells.is_empty() {
+            continue;
+        }
+        if n + 1 >= SCAN_ROWS
+            || octile(last, next.anchor()) > SCAN_GAP
+            || targets.len() + cells.len() > cover_walk::MAX_TARGETS
+        {
+            end = Some(next.anchor());
+            break;
+        }
+        last = next.anchor();
+        targets.extend(cells);
+    }
+    if targets.iter().all(|&q| octile(at.ground, q) > SCAN_REACH) {
+        return high_goal(row, at, ahead, info);
+    }
+    match cover_walk::covering_walk(info.footprint(), at.ground, &targets, end, SCAN_BUDGET) {
+        Some(mut moves) if !moves.is_empty() => {
+            let first = moves.remove(0);
+            // The second half is planned again from where the first ends, with the rows
+            // after the stretch in view.
+            moves.truncate(moves.len().div_ceil(2));
+            moves.reverse();
+            *walk = ScanWalk { moves, targets };
+            Some(DronePosition::high(first))
+        }
+        _ => high_goal(row, at, ahead, info),
+    }
+}
+
 /// The first cell of the shortest Low path from `at` through the cells of `row` not yet
 /// covered, counting the step from its last cell to `next` (the next row's anchor). A row
 /// has at most five cells, so every order is tried (120 at most). Nearest-cell-first would
@@ -796,5 +926,70 @@ impl PersistentPolicy for OnlinePolicy {
         self.plan = None;
         self.tree = None;
         self.judged = false;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::formats::env_file::parse;
+
+    /// The column of a 3-tall strip at `x`: a row of an East–West lane.
+    fn column(x: i32) -> Row {
+        Row {
+            cells: vec![(x, 0), (x, 1), (x, 2)],
+            centre: (x, 1),
+            along: (1, 0),
+        }
+    }
+
+    #[test]
+    fn a_high_drone_flies_the_first_half_of_its_walk_then_plans_again() {
+        let env = parse(&"LLLLLLLLLL\n".repeat(3)).unwrap();
+        let mut info = EnvironmentInfo::unseen(env.shared_footprint());
+        let at = DronePosition::high((0, 1));
+        info.observe(&env, at);
+        let rows: Vec<Row> = (2..10).map(column).collect();
+        let ahead: Vec<&Row> = rows[1..].iter().collect();
+        let mut walk = ScanWalk::default();
+        // Six rows (x = 2..=7) are planned: six moves East, the last over x = 6, with the
+        // way on to x = 8 counted. The first is flown now, the next three kept.
+        let goal = scan_goal(&rows[0], at, &ahead, &info, &mut walk);
+        assert_eq!(goal, Some(DronePosition::high((1, 1))));
+        assert_eq!(walk.moves, vec![(4, 1), (3, 1), (2, 1)]);
+        assert_eq!(walk.targets.len(), 18);
+        // Over (1, 1) the row x = 2 is seen; the next row follows the walk.
+        let at = DronePosition::high((1, 1));
+        info.observe(&env, at);
+        assert_eq!(scan_goal(&rows[0], at, &ahead, &info, &mut walk), None);
+        let goal = scan_goal(&rows[1], at, &ahead[1..], &info, &mut walk);
+        assert_eq!(goal, Some(DronePosition::high((2, 1))));
+        assert_eq!(walk.moves, vec![(4, 1), (3, 1)]);
+        // A drone that is not where the walk goes plans afresh (here at Low: the row's
+        // own sight, and the walk is dropped).
+        let low = DronePosition::low((1, 1));
+        let goal = scan_goal(&rows[1], low, &ahead[1..], &info, &mut walk);
+        assert_eq!(goal, high_goal(&rows[1], low, &ahead[1..], &info));
+        assert!(walk.moves.is_empty());
+    }
+
+    #[test]
+    fn a_whole_diagonal_row_in_front_is_seen_from_its_centre() {
+        let env = parse(&"LLLLLLL\n".repeat(7)).unwrap();
+        let mut info = EnvironmentInfo::unseen(env.shared_footprint());
+        let at = DronePosition::high((2, 2));
+        info.observe(&env, at);
+        let row = Row {
+            cells: vec![(2, 4), (3, 4), (4, 4), (4, 3), (4, 2)],
+            centre: (3, 3),
+            along: (1, 1),
+        };
+        let mut walk = ScanWalk::default();
+        let goal = scan_goal(&row, at, &[], &info, &mut walk);
+        assert_eq!(goal, Some(DronePosition::high((3, 3))));
+        assert!(
+            walk.moves.is_empty() && walk.targets.is_empty(),
+            "no walk planned"
+        );
     }
 }
