@@ -179,7 +179,18 @@ fn online_three_drone_coverage_time_on_the_sample_is_unchanged() {
         .iter()
         .map(|name| run(&load(&nominal(name)), &config(3)).time)
         .sum();
-    assert_eq!(total, 33212);
+    // 33212 before a drone whose rows left all lie far away handed them to the drone whose
+    // walk passes them (testMixed2 and testMixed23 of the sample changed).
+    assert_eq!(total, 33080);
+}
+
+/// On testMixed53 (3 drones) the chained walk leaves drone 2's piece ending in five rows
+/// beside the end of drone 1's, 38 moves away: drone 1 takes them on its way (3062 when drone
+/// 2 flew there and back to its tour).
+#[test]
+fn online_hands_far_last_rows_to_the_drone_passing_them() {
+    let env = load(&nominal("testMixed53.env"));
+    assert_eq!(run(&env, &config(3)).time, 3002);
 }
 
 /// On a dense map whose start is Close, `online` sweeps the `mstc` tree from the first step

@@ -38,7 +38,10 @@
 //!   work ends nearest. A drone that runs out of work takes, from the drone with the most
 //!   work left (the jumps between its rows counted), the tail of its rows or of its Close
 //!   tour, whichever lets the two finish together soonest, its travel to the tail counted
-//!   ([`rebalance`]); with nothing worth splitting it covers the nearest cell left.
+//!   ([`rebalance`]); with nothing worth splitting it covers the nearest cell left. A drone
+//!   whose rows left all lie far from it gives them to the drone whose walk passes them, when
+//!   that saves more than 100 steps and does not make that drone's work end much later than
+//!   the team's ([`hand_over`]: a greedy chain can end a piece in rows beside another's).
 //!
 //! All state is kept between calls and updated only for drones that wait, so a call costs
 //! little; nothing iterates a hash map, and the tour kicks draw from a fixed seed, so the
@@ -51,12 +54,12 @@
 //! | drones | dropout 0 (seed 0) | dropout 0.0005 (seeds 0..8) |
 //! |---|---|---|
 //! | 1 | 10094, 1.62 | 10094, 1.62 (no failure can happen) |
-//! | 3 | 3568, 1.76 | 6333, 3.00 |
-//! | 8 | 1587, 1.90 | 1759, 2.07 |
+//! | 3 | 3564, 1.75 | 6329, 2.99 |
+//! | 8 | 1583, 1.90 | 1756, 2.07 |
 //!
 //! Every run completes. With 3 drones the ratio is 2.13 on the 37 scattered sparse maps
-//! (Bernoulli, about 20 % Close; mean 3821), 1.81 on the 33 clustered ones (under 16 % Close,
-//! a few small clusters far apart; mean 2220) and 1.21 on the 29 dense ones (mean 4780, swept
+//! (Bernoulli, about 20 % Close; mean 3810), 1.81 on the 33 clustered ones (under 16 % Close,
+//! a few small clusters far apart; mean 2218) and 1.21 on the 29 dense ones (mean 4780, swept
 //! by the tree; `mstc` 4773: the 10 dense maps with a Far start pay for their first moves on
 //! the lanes, 4797 against 4777, where waiting for the 30-cell sample cost 4909). Step by
 //! step (3 drones, mean, ratio): 3941.6, 1.98 -> 3839.8, 1.95
@@ -84,8 +87,22 @@
 //! - the dense and tour steps together 3604.8, 1.78; all three 3567.7, 1.757 (1 drone
 //!   10092.0, 8 drones 1588.9; dropout 0.0005 with 3 drones 6331.3 and with 8 1761.4);
 //!   with the tour kicks drawn from `world::rng` instead of a hand-written generator,
-//!   **3568.1, 1.757** (1 drone 10094.0, 8 drones 1586.9; dropout 0.0005 with 3 drones
-//!   6333.1 and with 8 1759.1).
+//!   3568.1, 1.757 (1 drone 10094.0, 8 drones 1586.9; dropout 0.0005 with 3 drones
+//!   6333.1 and with 8 1759.1);
+//! - a drone's far last rows handed to the drone whose walk passes them ([`hand_over`]):
+//!   **3563.5, 1.754** (scattered maps 3821 -> 3810, clustered 2220 -> 2218, dense
+//!   unchanged; 1 drone 10094.0, 8 drones 1582.6; dropout 0.0005 with 3 drones 6329.3 and
+//!   with 8 1756.0).
+//!
+//! Where the waste at the end of the scan goes (3 drones, before the hand-over; every goal
+//! 6 moves or more away, once each, by why it was chosen): after t = 1000, a drone's next row
+//! of its own piece 232 goals (25010 steps of distance to them), the start of its own Close
+//! tour before the team tours 48 (6734), the shared tours 95 (8604), stolen rows or tours
+//! 35 (7726; of 101 steal attempts, 20 took rows, 18 tour cells, 63 found nothing worth
+//! splitting) and the nearest uncovered cell (a drone with nothing to take, flying Low) 234
+//! (60258). The drones' last useful moves end on average 14 steps before the coverage time
+//! (the team tours even them out), though their scans end 209 steps apart: the flights
+//! cost through the team's total work, not through an idle drone at the end.
 //!
 //! Measured on the scattered maps before the shared tours, from a log of every action
 //! (3 drones): 41 % of the drones' time went to their own tours (17.7 steps per Close
@@ -130,6 +147,7 @@ mod close_tour;
 mod dense;
 mod detour;
 mod ground;
+mod hand_over;
 mod isolated;
 mod motion;
 mod order;
@@ -218,6 +236,9 @@ struct Agent {
     toured: bool,
     window: DensityWindow,
     motion: Motion,
+    /// Whether it has taken work from another drone ([`rebalance`]); it then hands no rows
+    /// over ([`hand_over`]): it would give back the far rows it took.
+    took_over: bool,
 }
 
 /// Everything planned for one scenario.
@@ -236,6 +257,8 @@ struct Plan {
     shared: usize,
     /// Ground travel estimates for ordering rows.
     ground: Ground,
+    /// Estimated steps per cell of a row ([`OnlineParams::cell_cost`]).
+    cell_cost: u64,
 }
 
 /// The `online` policy (see the module documentation).
@@ -293,6 +316,7 @@ impl Plan {
                     toured: false,
                     window: DensityWindow::new(params.window),
                     motion: Motion::default(),
+                    took_over: false,
                 };
                 begin = end;
                 agent
@@ -306,6 +330,7 @@ impl Plan {
             distance: GroundDistance::new(),
             shared: 0,
             ground,
+            cell_cost: params.cell_cost,
         };
         // Drones absent from the first view (a persistent run's earlier failures) leave
         // their pieces to the others.
@@ -439,8 +464,8 @@ impl Plan {
         strategy: &Strategy,
     ) -> Option<DronePosition> {
         let team = self.team;
-        let agent = &mut self.agents[k];
         loop {
+            let agent = &mut self.agents[k];
             if let Some((r, mode)) = agent.current {
                 let row = &self.rows[r];
                 let goal = match mode {
@@ -504,7 +529,28 @@ impl Plan {
             {
                 let ids: Vec<usize> = agent.rows.iter().copied().collect();
                 agent.rows = walk_order(&self.rows, &ids, at.ground, &|a, b| ground.between(a, b));
+                // Rows left all far from here may lie beside another drone's walk.
+                if !agent.took_over
+                    && let Some(place) = hand_over::hand_over(
+                        &self.rows,
+                        &self.agents,
+                        k,
+                        at.ground,
+                        self.cell_cost,
+                        &|a, b| ground.between(a, b),
+                    )
+                {
+                    let mut given: Vec<usize> = self.agents[k].rows.drain(..).collect();
+                    if place.reversed {
+                        given.reverse();
+                    }
+                    let receiver = &mut self.agents[place.agent].rows;
+                    for (i, r) in given.into_iter().enumerate() {
+                        receiver.insert(place.index + i, r);
+                    }
+                }
             }
+            let agent = &mut self.agents[k];
             if let Some(&r) = agent.rows.front() {
                 // Before any row is seen, the drone's own cell (the start) is the only
                 // evidence: a Close start sweeps Low, a Far one scans High (on the nominal
@@ -596,6 +642,7 @@ impl Plan {
                 Some(goal) => goal,
                 None => {
                     if rebalance::take_over(self, k, at.ground, view, params) {
+                        self.agents[k].took_over = true;
                         continue;
                     }
                     // Nothing left worth splitting: help with the endgame by covering the
