@@ -179,7 +179,18 @@ fn online_three_drone_coverage_time_on_the_sample_is_unchanged() {
         .iter()
         .map(|name| run(&load(&nominal(name)), &config(3)).time)
         .sum();
-    assert_eq!(total, 32990);
+    // 33212 before the High walk over a drone's next rows (`cover_walk`: 32990) and the
+    // hand-over of a drone's far last rows to the drone whose walk passes them (both: 32862).
+    assert_eq!(total, 32862);
+}
+
+/// On testMixed53 (3 drones) the chained walk leaves drone 2's piece ending in rows beside the
+/// end of drone 1's: without the hand-over drone 2 flies 27 moves out to them over seen rows
+/// and 21 back to its Close tour (3070); with it drone 1 takes them on its way.
+#[test]
+fn online_hands_far_last_rows_to_the_drone_passing_them() {
+    let env = load(&nominal("testMixed53.env"));
+    assert_eq!(run(&env, &config(3)).time, 2996);
 }
 
 /// On a dense map whose start is Close, `online` sweeps the `mstc` tree from the first step
