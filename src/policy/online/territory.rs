@@ -72,6 +72,22 @@
 //! detour where its straight hop leaves the footprint (3663.0). Balancing the pieces
 //! ([`balanced_cuts`]) with ground travel to a piece and between its rows too: 3641.4 ->
 //! 3635.1 (8 drones 1627.5 -> 1628.0).
+//!
+//! Tried and left out: a contour-parallel border band (laps flown over the cells one cell
+//! inside the border, depth 2, each row the cells a lap step newly sees, diagonal lanes
+//! over the rest), offered to the choice beside the 16 layouts. The laps follow a ragged
+//! border mostly by cardinal steps (three new cells a step at best), the band and the
+//! interior are two ragged regions instead of one, and their segments add travel: forced
+//! on every map, 3 drones 3548.9 -> 3706.0 (Bernoulli 3779 -> 3997, clustered 2210 ->
+//! 2435; 70 sparse maps, High steps per revealed cell 4.11 -> 4.29, zero-reveal High moves
+//! 36774 -> 54028 drone-steps, Low travel 122918 -> 139468), offered 3553.2 (the team walk
+//! took it on 5 maps, all slower; 8 drones 1580.2 -> 1584.1) and a batch of the 99 maps
+//! twice as slow (1.36 s -> 2.97 s). Laps kept only along runs of 3 or more diagonal steps
+//! seeing 4–5 new cells each: forced 3584.5, offered 3553.3 (8 drones 1575.6), offered at
+//! a 7 % handicap 3549.9, at a 1, 2 or 4 % advantage 3564.3, 3571.9, 3582.4; runs of 8 or
+//! more, offered: 3547.0, 2 maps changed (8 drones 1580.9). Depth-1 laps added through
+//! thin parts: forced 3663.3; with them, laps seeing under 2.5 cells a step handed back
+//! to the lanes 3667.4; without, under 2.8: 3664.9.
 
 use crate::world::{Footprint, Position, block_around};
 
