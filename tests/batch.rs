@@ -563,6 +563,27 @@ fn a_map_that_does_not_parse_is_a_failed_line_and_the_batch_goes_on() {
     );
 }
 
+/// Runs `examples/python/SCRIPT ARGS…` in `dir` and returns its stdout; fails the test when
+/// the script fails.
+fn python_example(dir: &Path, script: &str, args: &[&str]) -> String {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("examples/python")
+        .join(script);
+    let out = Command::new("python3")
+        .arg(script)
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("python3 runs");
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    assert!(
+        out.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    stdout
+}
+
 /// `examples/python/dropout_reference.py`: with 3 drones and 300 steps without failures the
 /// work is 900 drone-steps. A failure at t = 100 (300 done) leaves 600 for 2 drones: a perfect
 /// handover ends at 400. With a second failure at 250 (another 300 done) the last 300 take
@@ -604,19 +625,7 @@ fn the_dropout_reference_script_gives_the_perfect_handover_time() {
         ),
     )
     .unwrap();
-    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/python/dropout_reference.py");
-    let out = Command::new("python3")
-        .arg(script)
-        .args(["base.jsonl", "drop.jsonl"])
-        .current_dir(dir)
-        .output()
-        .expect("python3 runs");
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{stdout}{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let stdout = python_example(dir, "dropout_reference.py", &["base.jsonl", "drop.jsonl"]);
     // Means: without dropout 300, with dropout (420 + 600) / 2, reference (400 + 550) / 2.
     assert!(
         stdout.contains("mean without dropout            300.0"),
@@ -665,20 +674,7 @@ fn the_high_scan_headroom_script_counts_only_the_moves_the_rules_accept() {
     std::fs::create_dir(dir.join("replays")).unwrap();
     std::fs::write(dir.join("replays/r.json"), replay.to_string()).unwrap();
     ok(dir, &["verify", "replays/r.json"]);
-    let script =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/python/high_scan_headroom.py");
-    let out = Command::new("python3")
-        .arg(script)
-        .args(["replays", "2.8"])
-        .current_dir(dir)
-        .output()
-        .expect("python3 runs");
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{stdout}{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let stdout = python_example(dir, "high_scan_headroom.py", &["replays", "2.8"]);
     assert_eq!(
         stdout,
         "1 completed scenarios: mean coverage time 41.0\n\

@@ -157,15 +157,6 @@ mod tests {
     use crate::policy::online::motion::Motion;
     use crate::policy::online::strategy::{DensityWindow, Mode};
 
-    /// A one-cell row of a lane running North–South.
-    fn row(centre: Position) -> Row {
-        Row {
-            cells: vec![centre],
-            centre,
-            along: (0, 1),
-        }
-    }
-
     fn agent(rows: &[usize], current: Option<usize>, close: usize) -> Agent {
         Agent {
             alive: true,
@@ -194,7 +185,7 @@ mod tests {
             (3, 2),
         ]
         .into_iter()
-        .map(row)
+        .map(Row::lone)
         .collect()
     }
 
@@ -240,7 +231,7 @@ mod tests {
         // Drone 0's lane at x = 40, drone 1's rows left at x = 3, drone 1 at x = 90.
         let rows: Vec<Row> = [(40, 0), (40, 1), (40, 2), (3, 1), (3, 2)]
             .into_iter()
-            .map(row)
+            .map(Row::lone)
             .collect();
         let two = vec![agent(&[1, 2], Some(0), 0), agent(&[4, 3], None, 0)];
         // 870 out against 370 added, but drone 0 would end at 12 + 370 + 10 + 12 = 404,

@@ -152,20 +152,12 @@ mod tests {
     use super::*;
     use crate::planning::octile;
 
-    fn row(centre: Position) -> Row {
-        Row {
-            cells: vec![centre],
-            centre,
-            along: (0, 1),
-        }
-    }
-
     #[test]
     fn a_run_left_behind_is_walked_last_not_in_between() {
         // A lane y = 0..=4 at x = 1 with a lone row at (10, 0) chained into its middle.
         let rows: Vec<Row> = [(1, 0), (1, 1), (1, 2), (10, 0), (1, 3), (1, 4)]
             .into_iter()
-            .map(row)
+            .map(Row::lone)
             .collect();
         let order = walk_order(&rows, &[0, 1, 2, 3, 4, 5], (1, 0), &octile);
         assert_eq!(order, [0, 1, 2, 4, 5, 3]);

@@ -117,6 +117,16 @@ pub(super) fn jump(a: &Row, b: &Row) -> u64 {
 }
 
 impl Row {
+    /// A row of one cell in a lane running North–South (for tests of what is done with rows).
+    #[cfg(test)]
+    pub fn lone(centre: Position) -> Row {
+        Row {
+            cells: vec![centre],
+            centre,
+            along: (0, 1),
+        }
+    }
+
     /// Where the row is, for estimating travel to it.
     pub fn anchor(&self) -> Position {
         self.centre
