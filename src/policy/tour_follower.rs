@@ -11,7 +11,7 @@ use std::cmp::Reverse;
 use std::collections::VecDeque;
 
 use super::{Annotation, PersistentPolicy, Policy};
-use crate::planning::{chebyshev, ground_path};
+use crate::planning::{chebyshev, ground_path, octile, step_between};
 use crate::world::{
     Action, Altitude, Drone, DronePosition, NextActions, PatchInfo, Position, Time, VerticalDir,
     WorldView, block_around,
@@ -43,33 +43,10 @@ pub(crate) struct TourFollower {
     edges: Vec<(Position, Position)>,
 }
 
-/// Octile distance between the ground cells: the time of a shortest path when nothing is in
-/// the way, a lower bound otherwise. Cheap enough to estimate the length of whole queues.
-fn octile(a: impl Into<Ground>, b: impl Into<Ground>) -> Time {
-    let (a, b) = (a.into().0, b.into().0);
-    let (dx, dy) = ((a.0 - b.0).unsigned_abs(), (a.1 - b.1).unsigned_abs());
-    Time::from(10 * dx.max(dy) + 4 * dx.min(dy))
-}
-
-/// The move from a cell to the side or corner neighbour `to`.
-fn step_to(from: Position, to: Position) -> Option<Action> {
-    let hop = (to.0 - from.0, to.1 - from.1);
-    Action::ALL[..8].iter().copied().find(|a| a.hop() == hop)
-}
-
-/// The ground cell of a target or a position.
-struct Ground(Position);
-
-impl From<Position> for Ground {
-    fn from(p: Position) -> Ground {
-        Ground(p)
-    }
-}
-
-impl From<DronePosition> for Ground {
-    fn from(p: DronePosition) -> Ground {
-        Ground(p.ground)
-    }
+/// Octile distance between the ground cells of two targets: the time of a shortest path when
+/// nothing is in the way, a lower bound otherwise. Cheap enough to estimate whole queues.
+fn apart(a: DronePosition, b: DronePosition) -> Time {
+    octile(a.ground, b.ground)
 }
 
 /// Whether there is nothing left to see from `target`: its cell is FullyObserved (Low), or no
@@ -187,7 +164,7 @@ impl TourFollower {
             if !self.takeover || orphan.is_empty() {
                 continue;
             }
-            let run_length: Time = orphan.windows(2).map(|w| octile(w[0], w[1])).sum();
+            let run_length: Time = orphan.windows(2).map(|w| apart(w[0], w[1])).sum();
             let (first, last) = (orphan[0], orphan[orphan.len() - 1]);
             let best = self
                 .legs
@@ -196,14 +173,14 @@ impl TourFollower {
                 .filter(|(_, l)| l.alive)
                 .map(|(j, l)| {
                     let end = l.targets.back().map_or(l.at, |t| t.ground);
-                    let reach = octile(end, first).min(octile(end, last));
+                    let reach = octile(end, first.ground).min(octile(end, last.ground));
                     (l.queue_time() + reach + run_length, j)
                 })
                 .min();
             if let Some((_, j)) = best {
                 let leg = &mut self.legs[j];
                 let end = leg.targets.back().map_or(leg.at, |t| t.ground);
-                if octile(end, last) < octile(end, first) {
+                if octile(end, last.ground) < octile(end, first.ground) {
                     leg.targets.extend(orphan.into_iter().rev());
                 } else {
                     leg.targets.extend(orphan);
@@ -231,14 +208,14 @@ impl TourFollower {
         };
         let targets = &self.legs[v].targets;
         let n = targets.len();
-        let travel = octile(self.legs[thief].at, targets[n - 1]);
+        let travel = octile(self.legs[thief].at, targets[n - 1].ground);
         // Take the last k targets while the thief's share stays no longer than the owner's.
         let (mut share, mut take) = (0, 0);
         for k in 1..n {
             if k > 1 {
-                share += octile(targets[n - k], targets[n - k + 1]);
+                share += apart(targets[n - k], targets[n - k + 1]);
             }
-            let rest = total.saturating_sub(share + octile(targets[n - k - 1], targets[n - k]));
+            let rest = total.saturating_sub(share + apart(targets[n - k - 1], targets[n - k]));
             if travel + share > rest {
                 break;
             }
@@ -258,7 +235,7 @@ impl Leg {
         let mut at = self.at;
         let mut time = 0;
         for &t in &self.targets {
-            time += octile(at, t);
+            time += octile(at, t.ground);
             at = t.ground;
         }
         time
@@ -296,7 +273,7 @@ impl Leg {
         }
         if self.goal != Some(goal) || self.route.is_empty() {
             self.goal = Some(goal);
-            self.route = match step_to(at.ground, goal.ground) {
+            self.route = match step_between(at.ground, goal.ground) {
                 Some(action) => VecDeque::from([action]),
                 None => ground_path(view.info.footprint(), at.ground, goal.ground)
                     .unwrap_or_default()
