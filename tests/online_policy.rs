@@ -180,8 +180,10 @@ fn online_three_drone_coverage_time_on_the_sample_is_unchanged() {
         .map(|name| run(&load(&nominal(name)), &config(3)).time)
         .sum();
     // 33212 before the High walk over a drone's next rows (`cover_walk`: 32990) and the
-    // hand-over of a drone's far last rows to the drone whose walk passes them (both: 32862).
-    assert_eq!(total, 32862);
+    // hand-over of a drone's far last rows to the drone whose walk passes them (both: 32862);
+    // 32660 with short end segments of a piece moved into the piece beside them when the
+    // territories are planned (`territory::hand_ends`).
+    assert_eq!(total, 32660);
 }
 
 /// On testMixed53 (3 drones) the chained walk leaves drone 2's piece ending in rows beside the
@@ -220,7 +222,8 @@ fn online_sweeps_a_dense_map_with_a_close_start_as_mstc_does() {
 fn online_changes_course_when_the_first_cells_contradict_the_start() {
     let dense = load(&nominal("testMixed33.env"));
     assert_eq!(run(&dense, &config(3)).time, 3800);
-    assert_eq!(run_policy(&dense, &config(3), lanes_only()).time, 5302);
+    // 5302 before short end segments went to the piece beside them (`hand_ends`).
+    assert_eq!(run_policy(&dense, &config(3), lanes_only()).time, 4974);
     let sparse = load(&nominal("testMixed29.env"));
     assert_eq!(run(&sparse, &config(3)).time, 1984);
     let mstc = run_policy(&sparse, &config(3), PolicySpec::named("mstc"));

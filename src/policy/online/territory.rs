@@ -250,6 +250,14 @@ pub(super) fn territories(
     for (layout, margin) in cardinal.chain(diagonal) {
         let rows = chain_segments(layout, start, ground);
         let ends = balanced_cuts(&rows, start, drones, cell_cost, ground);
+        // Short segments the chain left at a piece's end go to the piece they lie beside.
+        let (rows, ends) = match hand_ends(&rows, &ends, ground) {
+            Some(moved) => {
+                let ends = balanced_cuts(&moved, start, drones, cell_cost, ground);
+                (moved, ends)
+            }
+            None => (rows, ends),
+        };
         let c = finish(&rows, &ends) * (100 + margin) / 100;
         if best.as_ref().is_none_or(|(b, _, _)| c < *b) {
             best = Some((c, rows, ends));
@@ -257,6 +265,107 @@ pub(super) fn territories(
     }
     best.map(|(_, rows, ends)| (rows, ends))
         .unwrap_or_else(|| (Vec::new(), vec![0; drones]))
+}
+
+/// The most rows an end segment handed to another piece may have ([`hand_ends`]).
+const END_ROWS: usize = 8;
+
+/// Whether `row` follows `prev` along their lane.
+fn beside(prev: &Row, row: &Row) -> bool {
+    let (dx, dy) = (row.centre.0 - prev.centre.0, row.centre.1 - prev.centre.1);
+    (dx, dy) == row.along || (-dx, -dy) == row.along
+}
+
+/// The walk `rows`, cut at `ends`, with short segments at their ends moved into the
+/// piece they lie beside: the greedy chain picks short segments up late, so a piece can end
+/// in a few rows next to another drone's piece, far from the rest of its own. A first or
+/// last segment (rows beside each other along the lane) of at most [`END_ROWS`] rows whose
+/// nearest row of another piece is nearer (octile) than the rest of its own piece goes into
+/// the piece nearest it, where it adds the least ground travel, walked either way; the
+/// pieces stay in their order, and the caller cuts the walk afresh. `None` when nothing
+/// moves. (Requiring it to be 8 or 20
+/// steps nearer, or up to 4 or 16 rows, measured no better; see the module docs.)
+fn hand_ends(rows: &[Row], ends: &[usize], ground: &Ground) -> Option<Vec<Row>> {
+    let mut begin = 0;
+    let mut pieces: Vec<Vec<Row>> = ends
+        .iter()
+        .map(|&end| {
+            let piece = rows[begin..end].to_vec();
+            begin = end;
+            piece
+        })
+        .collect();
+    let near = |a: &[Row], b: &[Row]| {
+        a.iter()
+            .flat_map(|r| b.iter().map(move |o| octile(r.anchor(), o.anchor())))
+            .min()
+            .unwrap_or(u64::MAX)
+    };
+    let d = |a: Position, b: Position| ground.between(a, b) as i64;
+    let mut moved = false;
+    for p in 0..pieces.len() {
+        for _ in 0..2 * END_ROWS {
+            let piece = &pieces[p];
+            let n = piece.len();
+            // The first and the last segment, by where the piece is not beside itself.
+            let head = (1..n).find(|&i| !beside(&piece[i - 1], &piece[i]));
+            let tail = (1..n).rev().find(|&i| !beside(&piece[i - 1], &piece[i]));
+            let (Some(head), Some(tail)) = (head, tail) else {
+                break;
+            };
+            // (end range, the nearest other piece and how much nearer it is)
+            let mut best: Option<(usize, usize, usize, u64)> = None;
+            for (from, to) in [(0, head), (tail, n)] {
+                if to - from > END_ROWS {
+                    continue;
+                }
+                let segment = &piece[from..to];
+                let rest: Vec<Row> = piece[..from].iter().chain(&piece[to..]).cloned().collect();
+                let own = near(segment, &rest);
+                for (q, other) in pieces.iter().enumerate() {
+                    if q == p || other.is_empty() {
+                        continue;
+                    }
+                    let there = near(segment, other);
+                    let saved = own.saturating_sub(there);
+                    if saved > 0 && best.is_none_or(|(.., s)| saved > s) {
+                        best = Some((from, to, q, saved));
+                    }
+                }
+            }
+            let Some((from, to, q, _)) = best else {
+                break;
+            };
+            let segment: Vec<Row> = pieces[p].drain(from..to).collect();
+            let (h, t) = (segment[0].anchor(), segment[segment.len() - 1].anchor());
+            let other = &pieces[q];
+            // The cheapest place: (extra travel, index, reversed).
+            let mut place: Option<(i64, usize, bool)> = None;
+            for i in 0..=other.len() {
+                let a = i.checked_sub(1).map(|i| other[i].anchor());
+                let b = other.get(i).map(|r| r.anchor());
+                for reversed in [false, true] {
+                    let (first, last) = if reversed { (t, h) } else { (h, t) };
+                    let extra = a.map_or(0, |a| d(a, first)) + b.map_or(0, |b| d(last, b))
+                        - match (a, b) {
+                            (Some(a), Some(b)) => d(a, b),
+                            _ => 0,
+                        };
+                    if place.is_none_or(|(e, ..)| extra < e) {
+                        place = Some((extra, i, reversed));
+                    }
+                }
+            }
+            let (_, i, reversed) = place.expect("the other piece has rows");
+            let mut segment = segment;
+            if reversed {
+                segment.reverse();
+            }
+            pieces[q].splice(i..i, segment);
+            moved = true;
+        }
+    }
+    moved.then(|| pieces.into_iter().flatten().collect())
 }
 
 /// How much cheaper (in percent) the team walk must find cardinal lanes than diagonal ones
@@ -332,10 +441,10 @@ fn team_high_walk(footprint: &Footprint, pieces: &[Vec<&Row>], start: Position) 
 fn chain_segments(rows: Vec<Row>, start: Position, ground: &Ground) -> Vec<Row> {
     let mut segments: Vec<Vec<Row>> = Vec::new();
     for row in rows {
-        let adjacent = segments.last().and_then(|s| s.last()).is_some_and(|prev| {
-            let (dx, dy) = (row.centre.0 - prev.centre.0, row.centre.1 - prev.centre.1);
-            (dx, dy) == row.along || (-dx, -dy) == row.along
-        });
+        let adjacent = segments
+            .last()
+            .and_then(|s| s.last())
+            .is_some_and(|prev| beside(prev, &row));
         match segments.last_mut() {
             Some(segment) if adjacent => segment.push(row),
             _ => segments.push(vec![row]),
@@ -795,5 +904,35 @@ mod tests {
             "the nub is a detour from x = 0"
         );
         assert_eq!(centres.len(), 11);
+    }
+
+    #[test]
+    fn a_short_end_segment_goes_to_the_piece_beside_it() {
+        let lane = |x: i32, ys: &[i32]| ys.iter().map(|&y| Row::lone((x, y))).collect::<Vec<_>>();
+        let env = parse(&"LLLLLLLLLLLL\n".repeat(10)).unwrap();
+        let ground = Ground::new(env.footprint());
+        // Piece 0: up x = 0, then two rows at x = 10 beside piece 1 (down x = 11).
+        let mut rows = lane(0, &[0, 1, 2, 3, 4, 5, 6, 7, 8, 9]);
+        rows.extend(lane(10, &[3, 4]));
+        rows.extend(lane(11, &[9, 8, 7, 6, 5, 4, 3, 2, 1, 0]));
+        let centres = |rows: &[Row]| rows.iter().map(|r| r.centre).collect::<Vec<_>>();
+        let moved = hand_ends(&rows, &[12, 22], &ground).expect("the end segment moves");
+        let mut want = centres(&lane(0, &[0, 1, 2, 3, 4, 5, 6, 7, 8, 9]));
+        want.extend(centres(&lane(11, &[9, 8, 7, 6, 5, 4])));
+        // Into piece 1 between (11, 4) and (11, 3), walked from (10, 4): 10 steps added
+        // (between (11, 5) and (11, 4) it would add 18).
+        want.extend([(10, 4), (10, 3)]);
+        want.extend(centres(&lane(11, &[3, 2, 1, 0])));
+        assert_eq!(centres(&moved), want);
+        // Nine rows are more than an end segment may have: nothing moves.
+        let mut rows = lane(0, &[0, 1, 2, 3, 4, 5, 6, 7, 8, 9]);
+        rows.extend(lane(10, &[0, 1, 2, 3, 4, 5, 6, 7, 8]));
+        rows.extend(lane(11, &[9, 8, 7, 6, 5, 4, 3, 2, 1, 0]));
+        assert!(hand_ends(&rows, &[19, 29], &ground).is_none());
+        // A segment as near its own piece as the other stays.
+        let mut rows = lane(0, &[0, 1, 2, 3, 4]);
+        rows.extend(lane(5, &[0, 1]));
+        rows.extend(lane(10, &[1, 0]));
+        assert!(hand_ends(&rows, &[7, 9], &ground).is_none());
     }
 }
