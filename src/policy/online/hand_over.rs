@@ -26,6 +26,10 @@
 //! 3563.5, as for all rows only. All rows only: a gain over 0, 60 or 200 steps instead of
 //! 100, 3568.9, 3574.3 (slack 1000) and 3564.7 (1596.1 with slack 1000); slack 0 or 1000
 //! instead of 300, 3566.8 (1585.9) and 3561.7 (1602.0); no balance check, 3566.2.
+//!
+//! With the territories' short end segments already moved into the piece beside them
+//! ([`super::territory`]'s `hand_ends`), the hand-over still pays: 3 drones 3550.7 ->
+//! 3545.7, 8 drones 1581.3 -> 1580.4.
 
 use crate::world::Position;
 

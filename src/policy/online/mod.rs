@@ -57,12 +57,12 @@
 //! | drones | dropout 0 (seed 0) | dropout 0.0005 (seeds 0..8) |
 //! |---|---|---|
 //! | 1 | 10080, 1.62 | 10080, 1.62 (no failure can happen) |
-//! | 3 | 3549, 1.75 | 6307, 2.98 |
-//! | 8 | 1580, 1.89 | 1754, 2.06 |
+//! | 3 | 3546, 1.74 | 6299, 2.97 |
+//! | 8 | 1580, 1.89 | 1749, 2.06 |
 //!
 //! Every run completes. With 3 drones the ratio is 2.11 on the 37 scattered sparse maps
-//! (Bernoulli, about 20 % Close; mean 3779), 1.81 on the 33 clustered ones (under 16 % Close,
-//! a few small clusters far apart; mean 2210) and 1.21 on the 29 dense ones (mean 4780, swept
+//! (Bernoulli, about 20 % Close; mean 3771), 1.81 on the 33 clustered ones (under 16 % Close,
+//! a few small clusters far apart; mean 2208) and 1.21 on the 29 dense ones (mean 4779, swept
 //! by the tree; `mstc` 4773: the 10 dense maps with a Far start pay for their first moves on
 //! the lanes, 4797 against 4777, where waiting for the 30-cell sample cost 4909). Step by
 //! step (3 drones, mean, ratio): 3941.6, 1.98 -> 3839.8, 1.95
@@ -121,7 +121,11 @@
 //!
 //! The High walk and the hand-over together: **3548.9, 1.746** (1 drone 10079.8, 8 drones 1580.2; dropout
 //! 0.0005 with 3 drones 6306.7 and with 8 1754.3; the scattered maps 3779, the clustered
-//! 2210, the dense 4780).
+//! 2210, the dense 4780). Then short segments at a piece's ends moved into the piece they
+//! lie beside when the territories are planned ([`territory`]'s `hand_ends`): **3545.7,
+//! 1.744** (1 drone unchanged, 8 drones 1580.4; dropout 0.0005 with 3 drones 6299.3 and
+//! with 8 1748.9; the scattered maps 3771, the clustered 2208, the dense 4779); the
+//! hand-over at run time still pays on top (without it 3550.7).
 //!
 //! Measured on the scattered maps before the shared tours, from a log of every action
 //! (3 drones): 41 % of the drones' time went to their own tours (17.7 steps per Close

@@ -88,6 +88,23 @@
 //! more, offered: 3547.0, 2 maps changed (8 drones 1580.9). Depth-1 laps added through
 //! thin parts: forced 3663.3; with them, laps seeing under 2.5 cells a step handed back
 //! to the lanes 3667.4; without, under 2.8: 3664.9.
+//!
+//! The greedy chain picks short segments up late, so a piece can end in a few rows beside
+//! another drone's piece (`testMixed53`, 3 drones: a drone flew 27 moves out over seen
+//! ground to such rows and 21 back). [`hand_ends`] moves a piece's first or last segment of
+//! at most [`END_ROWS`] rows into the piece it lies nearer to, in every layout before the
+//! team walk compares them, and the walk is cut afresh: 3 drones 3548.9 -> 3545.7
+//! (Bernoulli 3779 -> 3771, clustered 2210 -> 2208, dense 4780 -> 4779; 6 maps changed),
+//! 8 drones 1580.2 -> 1580.4, dropout 0.0005 with 3 drones 6306.7 -> 6299.3 and with 8
+//! 1754.3 -> 1748.9, 1 drone unchanged; a batch of the 99 maps with 3 drones 1.40 s either
+//! way (median of 3). The run-time hand-over still pays on top (without it 3550.7, 8 drones
+//! 1581.3). Measured and left out (3 drones, 8 in brackets): requiring 8, 20 or 40 steps
+//! nearer with up to 8 rows, 3547.7 (1579.8), 3548.0 (1580.9) and, with up to 16 rows,
+//! 3548.9 (1578.9); 20 steps with up to 4 or 16 rows, 3548.4, 3548.2; keeping the pieces
+//! as moved instead of cutting afresh, 3565.1 (1571.5); moving only when the team walk
+//! finds it sooner, 3548.7 (1576.5), or on the chosen layout only, 3548.8 (1578.8; and
+//! uncut 3552.2: the walk's finish misjudged `testMixed23`, 1678 -> 1568 by the walk,
+//! 2356 -> 2622 flown).
 
 use crate::world::{Footprint, Position, block_around};
 
