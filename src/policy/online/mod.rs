@@ -119,9 +119,9 @@
 //! one further in 3.0. A batch of the 99 maps with 3 drones (median of 3) 1.25 s -> 1.34 s
 //! of wall time (2.38 s -> 2.55 s of CPU).
 //!
-//! The High walk and the hand-over together: **3548.9, 1.746** (1 drone 10079.8, 8 drones 1580.2; dropout
-//! 0.0005 with 3 drones 6306.7 and with 8 1754.3; the scattered maps 3779, the clustered
-//! 2210, the dense 4780). Then short segments at a piece's ends moved into the piece they
+//! The High walk and the hand-over together: 3548.9, 1.746 (1 drone 10079.8, 8 drones
+//! 1580.2; dropout 0.0005 with 3 drones 6306.7 and with 8 1754.3; the scattered maps 3779,
+//! the clustered 2210, the dense 4780). Then short segments at a piece's ends moved into the piece they
 //! lie beside when the territories are planned ([`territory`]'s `hand_ends`): **3545.7,
 //! 1.744** (1 drone unchanged, 8 drones 1580.4; dropout 0.0005 with 3 drones 6299.3 and
 //! with 8 1748.9; the scattered maps 3771, the clustered 2208, the dense 4779); the
