@@ -33,8 +33,9 @@
 
 use crate::world::Position;
 
-use super::territory::{Row, jump};
-use super::{Agent, CLOSE_COST};
+use super::Agent;
+use super::rebalance::work_left;
+use super::territory::Row;
 
 /// A hand-over must save more than this many steps: smaller ones mostly moved the end of
 /// the scan around (3 drones: `testMixed23` 2378 -> 2628 for a 16-step gain).
@@ -51,19 +52,6 @@ pub(super) struct Placement {
     pub index: usize,
     pub reversed: bool,
     pub added: u64,
-}
-
-/// An agent's estimated work left (steps): `cell_cost` per cell of its rows, [`CLOSE_COST`]
-/// per Close cell and the [`jump`]s between its rows.
-fn work_left(rows: &[Row], agent: &Agent, cell_cost: u64) -> u64 {
-    let cells: usize = agent.rows.iter().map(|&r| rows[r].cells.len()).sum();
-    let jumps: u64 = agent
-        .rows
-        .iter()
-        .zip(agent.rows.iter().skip(1))
-        .map(|(&a, &b)| jump(&rows[a], &rows[b]))
-        .sum();
-    cell_cost * cells as u64 + CLOSE_COST * agent.close.len() as u64 + jumps
 }
 
 /// Where agent `giver` (at `at`) should hand all its rows over to, by ground travel `d`;

@@ -7,7 +7,7 @@ use crate::planning::octile;
 use crate::world::{PatchInfo, Position, WorldView};
 
 use super::strategy::Mode;
-use super::territory::jump;
+use super::territory::{Row, jump};
 use super::{Agent, CLOSE_COST, OnlineParams, Plan, short_tour};
 
 /// Steps per cell of a row swept Low.
@@ -24,6 +24,20 @@ fn remaining(plan: &Plan, agent: &Agent, params: &OnlineParams) -> u64 {
     params.cell_cost * cells as u64 + CLOSE_COST * agent.close.len() as u64
 }
 
+/// An agent's estimated work left (steps): `cell_cost` per cell of its rows, [`CLOSE_COST`]
+/// per Close cell and the [`jump`]s between its rows (a drone holding scattered runs
+/// finishes later than its cells say).
+pub(super) fn work_left(rows: &[Row], agent: &Agent, cell_cost: u64) -> u64 {
+    let cells: usize = agent.rows.iter().map(|&r| rows[r].cells.len()).sum();
+    let jumps: u64 = agent
+        .rows
+        .iter()
+        .zip(agent.rows.iter().skip(1))
+        .map(|(&a, &b)| jump(&rows[a], &rows[b]))
+        .sum();
+    cell_cost * cells as u64 + CLOSE_COST * agent.close.len() as u64 + jumps
+}
+
 /// Gives idle agent `thief` (at `at`) work from the agent with the most work left (its
 /// cells, Close cells and the jumps between its rows); false when no piece is worth
 /// splitting. A failed drone's work is taken before a live drone's: nobody else will do it.
@@ -38,16 +52,9 @@ pub(super) fn take_over(
         .filter(|&v| v != thief)
         .map(|v| {
             let agent = &plan.agents[v];
-            // The jumps between its rows are work too: a victim holding scattered runs
-            // finishes later than its cells say (3 drones 3943.7 -> 3941.6, 8 drones
+            // The jumps between its rows count (3 drones 3943.7 -> 3941.6, 8 drones
             // 1751.1 -> 1749.8).
-            let jumps: u64 = agent
-                .rows
-                .iter()
-                .zip(agent.rows.iter().skip(1))
-                .map(|(&a, &b)| jump_between(plan, a, b))
-                .sum();
-            let work = remaining(plan, agent, params) + jumps;
+            let work = work_left(&plan.rows, agent, params.cell_cost);
             (v, !agent.alive, work)
         })
         .filter(|&(_, orphan, work)| work > 0 && (orphan || work >= params.steal_min))
