@@ -641,6 +641,44 @@ fn the_dropout_reference_script_gives_the_perfect_handover_time() {
     );
 }
 
+/// `examples/python/dropout_reference.py`'s expectation over the failure process, worked by
+/// hand: 2 drones, T0 = 2 (work 4), p = 0.2. At the first step one drone fails with
+/// probability 0.2, and the other then needs 3 more steps (4 in all); otherwise 2 are done and
+/// the same choice comes again with work 2: 1 more step, or 2 if one fails (1.2 on average).
+/// So 0.2 · 4 + 0.8 · (1 + 1.2) = 2.56. At the bound (1, work 2) it is 1.2.
+#[test]
+fn the_dropout_reference_script_gives_the_expected_perfect_time_over_the_failure_process() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let line = |time: u64, dropout: f64, replay: Option<&str>| {
+        serde_json::json!({"env": "a.env", "drones": 2, "dropout": dropout, "completed": true,
+            "time": time, "lower_bound": 1, "replay": replay})
+        .to_string()
+    };
+    std::fs::write(dir.join("base.jsonl"), line(2, 0.0, None) + "\n").unwrap();
+    std::fs::write(
+        dir.join("a.json"),
+        serde_json::json!({"failures": [{"t": 1, "drone": 2}]}).to_string(),
+    )
+    .unwrap();
+    let replay = dir.join("a.json");
+    std::fs::write(dir.join("drop.jsonl"), line(3, 0.2, replay.to_str()) + "\n").unwrap();
+    let stdout = python_example(dir, "dropout_reference.py", &["base.jsonl", "drop.jsonl"]);
+    // The sampled failure at t = 1 leaves 2 drone-steps for one drone: done at 3.
+    assert!(
+        stdout.contains("perfect-handover reference        3.0  (+50.0 %)"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("expected, perfect policy          2.6  (+28.0 % over 2.0)"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("expected, perfect at bound        1.2  (+20.0 % over 1.0)"),
+        "{stdout}"
+    );
+}
+
 /// `examples/python/high_scan_headroom.py` replays the commands by the rules: of this
 /// history only the Ascend at 0 and the East moves at 10, 20 and 31 count (a Descend to a busy
 /// drone, a second command in one step and an Ascend when High are rejected, as `oprc verify`

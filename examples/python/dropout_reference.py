@@ -14,7 +14,14 @@ dropout batch, from the failure times its replays recorded, and compares the mea
     python3 examples/python/dropout_reference.py base.jsonl drop.jsonl
 
 Failures after the policy's own coverage time are not in its replay; the reference then
-assumes none, so it can only be optimistic (lower) there. Standard library only.
+assumes none, so it can only be optimistic (lower) there.
+
+It also gives the *expected* time of that perfect policy over the failure process itself
+(SPEC section 5: each step, while two drones or more fly, one of them fails with probability
+p), not just over the seeds the batch drew: once for the work of the no-dropout run, and once
+for a perfect policy that would finish exactly at the lower bound without dropout
+(N · `lower_bound` drone-steps). The second says how much any policy that keeps its drones
+busy must slow down, however good it is. Standard library only.
 """
 
 import json
@@ -33,20 +40,42 @@ def reference_time(drones, work, failure_times):
     return now + (work - done) / flying
 
 
+def expected_times(drones, p, max_work):
+    """`E[w]`: the expected time for `drones` drones, failing as SPEC section 5 says with
+    probability `p` per step, to fly `w` drone-steps, for every w up to `max_work`.
+
+    Exact for the discrete process: at the start of each step one of k ≥ 2 drones fails with
+    probability p, then every drone still flying does one drone-step of work, so
+    `F_k(w) = 1 + p · F_{k−1}(w − (k − 1)) + (1 − p) · F_k(w − k)`, `F_1(w) = w`,
+    `F_k(w) = 0` for w ≤ 0."""
+    previous = list(range(max_work + 1))  # k = 1: the last drone never fails
+    for k in range(2, drones + 1):
+        current = [0.0] * (max_work + 1)
+        for w in range(1, max_work + 1):
+            fail = previous[max(0, w - (k - 1))]
+            fly_on = current[max(0, w - k)]
+            current[w] = 1 + p * fail + (1 - p) * fly_on
+        previous = current
+    return previous
+
+
 def main(base_path, drop_path):
     base = {}
     with open(base_path) as f:
         for line in f:
             r = json.loads(line)
             if r.get("completed"):
-                base[(r["env"], r["drones"])] = r["time"]
+                base[(r["env"], r["drones"])] = (r["time"], r.get("lower_bound"))
     rows = []
+    plans = []
     with open(drop_path) as f:
         for line in f:
             r = json.loads(line)
-            t0 = base.get((r["env"], r["drones"]))
-            if t0 is None or not r.get("completed") or not r.get("replay"):
+            found = base.get((r["env"], r["drones"]))
+            if found is None or not r.get("completed") or not r.get("replay"):
                 continue
+            t0, bound = found
+            plans.append((r["drones"], r.get("dropout"), t0, bound))
             with open(r["replay"]) as replay:
                 failures = [x["t"] for x in json.load(replay)["failures"]]
             ideal = reference_time(r["drones"], r["drones"] * t0, failures)
@@ -58,6 +87,23 @@ def main(base_path, drop_path):
     print(f"mean without dropout        {t0:9.1f}")
     print(f"mean with dropout           {actual:9.1f}  (+{100 * (actual / t0 - 1):.1f} %)")
     print(f"perfect-handover reference  {ideal:9.1f}  (+{100 * (ideal / t0 - 1):.1f} %)")
+    if any(p is None for _, p, _, _ in plans):
+        return  # lines from before `dropout` was recorded: no expectation
+    print_expected("expected, perfect policy   ", [(n, p, t) for n, p, t, _ in plans])
+    if all(bound for _, _, _, bound in plans):
+        print_expected("expected, perfect at bound ", [(n, p, b) for n, p, _, b in plans])
+
+
+def print_expected(label, plans):
+    """The mean over `plans` (drones, p, no-dropout time T0) of the expected time of a
+    perfect policy with N · T0 drone-steps of work, against the mean T0."""
+    tables = {}
+    for n, p, t0 in plans:
+        tables[(n, p)] = max(tables.get((n, p), 0), n * t0)
+    tables = {key: expected_times(key[0], key[1], work) for key, work in tables.items()}
+    t0 = statistics.mean(t for _, _, t in plans)
+    expected = statistics.mean(tables[(n, p)][n * t] for n, p, t in plans)
+    print(f"{label} {expected:9.1f}  (+{100 * (expected / t0 - 1):.1f} % over {t0:.1f})")
 
 
 if __name__ == "__main__":
