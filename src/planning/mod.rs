@@ -14,4 +14,6 @@ pub use boustrophedon::boustrophedon;
 pub use distance::{DistanceField, ground_path};
 pub use partition::balanced_split;
 pub use route::{GroundDistance, chebyshev, octile, route, step_between, straight_route};
-pub use tour::{improve_open_tour, iterated_open_tour, nearest_neighbour_tour};
+pub use tour::{
+    Insertion, cheapest_insertion, improve_open_tour, iterated_open_tour, nearest_neighbour_tour,
+};

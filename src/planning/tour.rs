@@ -97,6 +97,71 @@ const SMALL: usize = NEIGHBOURS + 2;
 /// At most this many improving moves per cell of the tour, so one plan stays cheap.
 const MOVES_PER_CELL: usize = 20;
 
+/// Where a run of cells walked from `first` to `last` goes into a walk: `index` walk cells come
+/// before it, `reversed` when it is walked from `last` to `first`, and `added` is the travel
+/// it adds (negative when the run's own way from end to end is what saves).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Insertion {
+    pub index: usize,
+    pub reversed: bool,
+    pub added: i64,
+}
+
+/// The cheapest insertion of a run from `first` to `last` into the walk `walk`, by travel
+/// `dist`: between two of its cells or after its last, and before its first when `front`
+/// (a walk that starts where a drone is cannot take anything before it), either way round.
+/// Only the travel to and from the run counts, the run's own being the same anywhere. Ties
+/// go to the earlier place, then the given way round; `None` for an empty walk.
+///
+/// ```
+/// use oprc::planning::{Insertion, cheapest_insertion, octile};
+/// let d = |a, b| octile(a, b) as i64;
+/// // Between (3, 0) and (6, 0), walked from (4, 0), the run's own step replaces one of the walk.
+/// let walk = [(0, 0), (3, 0), (6, 0)];
+/// let at = cheapest_insertion(&walk, (5, 0), (4, 0), false, d);
+/// assert_eq!(at, Some(Insertion { index: 2, reversed: true, added: -10 }));
+/// // Beside the walk's first cell, the front is cheapest when the walk may start there.
+/// let at = cheapest_insertion(&walk, (-1, 0), (-2, 0), true, d);
+/// assert_eq!(at, Some(Insertion { index: 0, reversed: true, added: 10 }));
+/// let at = cheapest_insertion(&walk, (-1, 0), (-2, 0), false, d);
+/// assert_eq!(at, Some(Insertion { index: 1, reversed: false, added: 30 }));
+/// assert_eq!(cheapest_insertion(&[], (0, 0), (0, 0), true, d), None);
+/// ```
+pub fn cheapest_insertion(
+    walk: &[Position],
+    first: Position,
+    last: Position,
+    front: bool,
+    dist: impl Fn(Position, Position) -> i64,
+) -> Option<Insertion> {
+    let mut best: Option<Insertion> = None;
+    for index in usize::from(!front)..=walk.len() {
+        let before = index.checked_sub(1).map(|i| walk[i]);
+        let after = walk.get(index).copied();
+        for reversed in [false, true] {
+            let (head, tail) = if reversed {
+                (last, first)
+            } else {
+                (first, last)
+            };
+            let added = match (before, after) {
+                (Some(a), Some(b)) => dist(a, head) + dist(tail, b) - dist(a, b),
+                (Some(a), None) => dist(a, head),
+                (None, Some(b)) => dist(tail, b),
+                (None, None) => return None,
+            };
+            if best.is_none_or(|b| added < b.added) {
+                best = Some(Insertion {
+                    index,
+                    reversed,
+                    added,
+                });
+            }
+        }
+    }
+    best
+}
+
 /// Shortens the open tour `tour` (its first cell stays first) by 2-opt and Or-opt moves until
 /// neither finds an improvement; `dist` gives the time between two cells and is asked only
 /// about cells near each other in the plane or in the tour, each pair once.

@@ -31,6 +31,7 @@
 //! ([`super::territory`]'s `hand_ends`), the hand-over still pays: 3 drones 3550.7 ->
 //! 3545.7, 8 drones 1581.3 -> 1580.4.
 
+use crate::planning::cheapest_insertion;
 use crate::world::Position;
 
 use super::Agent;
@@ -94,8 +95,9 @@ pub(super) fn hand_over(
 }
 
 /// The cheapest place for rows running from `first` to `last` in the walk of a live agent
-/// other than `giver`: after the row it is on (if any) or any of its rows, either way round.
-/// Ties go to the lower agent, then the earlier place, then the given way round.
+/// other than `giver`: after the row it is on (if any) or any of its rows, either way round
+/// ([`cheapest_insertion`], its saving from the rows' own way counted as none). Ties go to
+/// the lower agent, then the earlier place, then the given way round.
 fn cheapest_placement(
     rows: &[Row],
     agents: &[Agent],
@@ -116,24 +118,19 @@ fn cheapest_placement(
             .chain(agent.rows.iter().copied())
             .map(|r| rows[r].anchor())
             .collect();
-        // After `walk[i]` is index `i` of its rows when it is on a row, `i + 1` otherwise.
-        let offset = usize::from(current.is_some());
-        for (i, &p) in walk.iter().enumerate() {
-            let next = walk.get(i + 1).copied();
-            for (reversed, (h, t)) in [(false, (first, last)), (true, (last, first))] {
-                let added = match next {
-                    Some(n) => (d(p, h) + d(t, n)).saturating_sub(d(p, n)),
-                    None => d(p, h),
-                };
-                if best.is_none_or(|b| added < b.added) {
-                    best = Some(Placement {
-                        agent: j,
-                        index: i + 1 - offset,
-                        reversed,
-                        added,
-                    });
-                }
-            }
+        let dist = |a, b| d(a, b) as i64;
+        let Some(at) = cheapest_insertion(&walk, first, last, false, dist) else {
+            continue;
+        };
+        let added = at.added.max(0) as u64;
+        if best.is_none_or(|b| added < b.added) {
+            best = Some(Placement {
+                agent: j,
+                // Walk index `i` is index `i - 1` of its rows when it is on a row.
+                index: at.index - usize::from(current.is_some()),
+                reversed: at.reversed,
+                added,
+            });
         }
     }
     best

@@ -108,7 +108,7 @@
 
 use crate::world::{Footprint, Position, block_around};
 
-use crate::planning::octile;
+use crate::planning::{cheapest_insertion, octile};
 
 use super::ground::Ground;
 
@@ -355,25 +355,9 @@ fn hand_ends(rows: &[Row], ends: &[usize], ground: &Ground) -> Option<Vec<Row>> 
             };
             let segment: Vec<Row> = pieces[p].drain(from..to).collect();
             let (h, t) = (segment[0].anchor(), segment[segment.len() - 1].anchor());
-            let other = &pieces[q];
-            // The cheapest place: (extra travel, index, reversed).
-            let mut place: Option<(i64, usize, bool)> = None;
-            for i in 0..=other.len() {
-                let a = i.checked_sub(1).map(|i| other[i].anchor());
-                let b = other.get(i).map(|r| r.anchor());
-                for reversed in [false, true] {
-                    let (first, last) = if reversed { (t, h) } else { (h, t) };
-                    let extra = a.map_or(0, |a| d(a, first)) + b.map_or(0, |b| d(last, b))
-                        - match (a, b) {
-                            (Some(a), Some(b)) => d(a, b),
-                            _ => 0,
-                        };
-                    if place.is_none_or(|(e, ..)| extra < e) {
-                        place = Some((extra, i, reversed));
-                    }
-                }
-            }
-            let (_, i, reversed) = place.expect("the other piece has rows");
+            let walk: Vec<Position> = pieces[q].iter().map(Row::anchor).collect();
+            let at = cheapest_insertion(&walk, h, t, true, d).expect("the other piece has rows");
+            let (i, reversed) = (at.index, at.reversed);
             let mut segment = segment;
             if reversed {
                 segment.reverse();
