@@ -584,6 +584,13 @@ fn python_example(dir: &Path, script: &str, args: &[&str]) -> String {
     stdout
 }
 
+/// Fails the test unless `stdout` holds every one of `lines`.
+fn assert_prints(stdout: &str, lines: &[&str]) {
+    for line in lines {
+        assert!(stdout.contains(line), "no {line:?} in\n{stdout}");
+    }
+}
+
 /// `examples/python/dropout_reference.py`: with 3 drones and 300 steps without failures the
 /// work is 900 drone-steps. A failure at t = 100 (300 done) leaves 600 for 2 drones: a perfect
 /// handover ends at 400. With a second failure at 250 (another 300 done) the last 300 take
@@ -627,17 +634,13 @@ fn the_dropout_reference_script_gives_the_perfect_handover_time() {
     .unwrap();
     let stdout = python_example(dir, "dropout_reference.py", &["base.jsonl", "drop.jsonl"]);
     // Means: without dropout 300, with dropout (420 + 600) / 2, reference (400 + 550) / 2.
-    assert!(
-        stdout.contains("mean without dropout            300.0"),
-        "{stdout}"
-    );
-    assert!(
-        stdout.contains("mean with dropout               510.0  (+70.0 %)"),
-        "{stdout}"
-    );
-    assert!(
-        stdout.contains("perfect-handover reference      475.0  (+58.3 %)"),
-        "{stdout}"
+    assert_prints(
+        &stdout,
+        &[
+            "mean without dropout            300.0",
+            "mean with dropout               510.0  (+70.0 %)",
+            "perfect-handover reference      475.0  (+58.3 %)",
+        ],
     );
 }
 
@@ -665,17 +668,13 @@ fn the_dropout_reference_script_gives_the_expected_perfect_time_over_the_failure
     std::fs::write(dir.join("drop.jsonl"), line(3, 0.2, replay.to_str()) + "\n").unwrap();
     let stdout = python_example(dir, "dropout_reference.py", &["base.jsonl", "drop.jsonl"]);
     // The sampled failure at t = 1 leaves 2 drone-steps for one drone: done at 3.
-    assert!(
-        stdout.contains("perfect-handover reference        3.0  (+50.0 %)"),
-        "{stdout}"
-    );
-    assert!(
-        stdout.contains("expected, perfect policy          2.6  (+28.0 % over 2.0)"),
-        "{stdout}"
-    );
-    assert!(
-        stdout.contains("expected, perfect at bound        1.2  (+20.0 % over 1.0)"),
-        "{stdout}"
+    assert_prints(
+        &stdout,
+        &[
+            "perfect-handover reference        3.0  (+50.0 %)",
+            "expected, perfect policy          2.6  (+28.0 % over 2.0)",
+            "expected, perfect at bound        1.2  (+20.0 % over 1.0)",
+        ],
     );
 }
 
