@@ -61,6 +61,7 @@ impl Settings {
             &PolicyContext {
                 drones: self.drones,
                 seed,
+                time_limit: self.time_limit,
             },
         )
     }

@@ -204,6 +204,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<i32> {
         &PolicyContext {
             drones: args.drones,
             seed: args.seed,
+            time_limit: args.time_limit,
         },
     )?;
     if let Some(path) = &args.policy_state {

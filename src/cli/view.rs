@@ -104,6 +104,7 @@ fn live_session(
         &PolicyContext {
             drones: config.drones,
             seed: config.seed,
+            time_limit: config.time_limit,
         },
     )?;
     Ok(Session::live(env, config, spec, Box::new(policy))
@@ -223,6 +224,7 @@ pub fn demo() -> anyhow::Result<i32> {
         &PolicyContext {
             drones: DEMO_DRONES,
             seed: DEMO_SEED,
+            time_limit: config.time_limit,
         },
     )?;
     let (outcome, _) = Scenario::new(Arc::clone(&env), policy, &config)?.run();

@@ -164,3 +164,36 @@ pub fn ground_path(footprint: &Footprint, from: Position, to: Position) -> Optio
         .collect();
     Some(moves)
 }
+
+/// The cells of `footprint` a drone at `from` can reach by ground moves within `limit` time
+/// steps, nearest first (Dijkstra, stopped at the limit, so the search costs what it finds
+/// rather than the map).
+///
+/// ```
+/// use oprc::formats::env_file::parse;
+/// use oprc::planning::ground_within;
+/// let env = parse("LLLL\nLLLL").unwrap();
+/// // One cardinal (10) or diagonal (14) move away, and the start itself.
+/// let mut near = ground_within(env.footprint(), (0, 0), 14);
+/// near.sort();
+/// assert_eq!(near, vec![(0, 0), (0, 1), (1, 0), (1, 1)]);
+/// assert_eq!(ground_within(env.footprint(), (0, 0), 9), vec![(0, 0)]);
+/// assert!(ground_within(env.footprint(), (9, 9), 100).is_empty());
+/// ```
+pub fn ground_within(footprint: &Footprint, from: Position, limit: Time) -> Vec<Position> {
+    if !footprint.contains(from) {
+        return Vec::new();
+    }
+    let moves = |&p: &Position| {
+        footprint.neighbors(p).map(move |q| {
+            (
+                q,
+                Time::from(if q.0 != p.0 && q.1 != p.1 { 14u8 } else { 10 }),
+            )
+        })
+    };
+    pathfinding::directed::dijkstra::dijkstra_reach(&from, moves)
+        .take_while(|item| item.total_cost <= limit)
+        .map(|item| item.node)
+        .collect()
+}

@@ -13,7 +13,7 @@ mod tour;
 
 pub use boustrophedon::boustrophedon;
 pub use chain::{chain_jumps, chain_nearest_end, or_opt_into_runs, or_opt_runs, two_opt_runs};
-pub use distance::{DistanceField, ground_path};
+pub use distance::{DistanceField, ground_path, ground_within};
 pub use partition::{balanced_split, balanced_split_either_end};
 pub use route::{GroundDistance, chebyshev, octile, route, step_between, straight_route};
 pub use tour::{

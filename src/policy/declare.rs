@@ -10,6 +10,7 @@ use thiserror::Error;
 
 use super::script::ScriptError;
 use crate::world::decide::{PersistentPolicy, PolicyParams};
+use crate::world::{DEFAULT_TIME_LIMIT, Time};
 
 /// What a policy may know before the scenario starts, besides its first WorldView.
 #[derive(Clone, Copy, Debug)]
@@ -17,6 +18,20 @@ pub struct PolicyContext {
     pub drones: u32,
     /// The scenario's seed; a policy draws from its own stream of it.
     pub seed: u64,
+    /// When the scenario stops if not complete: a policy need not plan for what its drones
+    /// cannot reach by then.
+    pub time_limit: Time,
+}
+
+impl PolicyContext {
+    /// The context of a scenario with `drones` and `seed` and the default time limit.
+    pub fn new(drones: u32, seed: u64) -> PolicyContext {
+        PolicyContext {
+            drones,
+            seed,
+            time_limit: DEFAULT_TIME_LIMIT,
+        }
+    }
 }
 
 #[derive(Debug, Error, PartialEq)]

@@ -74,7 +74,7 @@ pub fn registry() -> &'static [PolicyEntry] {
 ///
 /// ```
 /// use oprc::policy::{PolicyContext, PolicySpec, build};
-/// let ctx = PolicyContext { drones: 3, seed: 0 };
+/// let ctx = PolicyContext::new(3, 0);
 /// assert!(build(&PolicySpec::named("random"), &ctx).is_ok());
 /// assert!(build(&PolicySpec::named("online").with("close_percent", 30), &ctx).is_ok());
 /// assert!(build(&PolicySpec::named("teleport"), &ctx).is_err());

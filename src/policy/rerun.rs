@@ -27,6 +27,7 @@ pub fn rerun(replay: &Replay) -> Result<Replay, RerunError> {
     let ctx = PolicyContext {
         drones: replay.drones,
         seed: replay.seed,
+        time_limit: config.time_limit,
     };
     let policy = build(&replay.policy, &ctx)?;
     let (outcome, _) = Scenario::new(Arc::new(env.clone()), policy, &config)

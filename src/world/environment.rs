@@ -130,6 +130,42 @@ impl Footprint {
             .map(move |&(dx, dy)| (x + dx, y + dy))
             .filter(|&p| self.contains(p))
     }
+    /// The cells of this footprint that `keep` accepts, on their own tight grid; `None` when
+    /// it accepts none.
+    ///
+    /// ```
+    /// use oprc::formats::env_file::parse;
+    /// let env = parse("LLL\nLLL").unwrap();
+    /// let left = env.footprint().restricted(|(x, _)| x == 0).unwrap();
+    /// assert_eq!(left.positions(), &[(0, 0), (0, 1)]);
+    /// assert_eq!((left.grid().width(), left.grid().height()), (1, 2));
+    /// assert!(env.footprint().restricted(|_| false).is_none());
+    /// ```
+    pub fn restricted(&self, keep: impl Fn(Position) -> bool) -> Option<Footprint> {
+        let positions: Vec<Position> = self
+            .positions
+            .iter()
+            .copied()
+            .filter(|&p| keep(p))
+            .collect();
+        let (min_x, max_x) = (positions.first()?.0, positions.last()?.0);
+        let min_y = positions.iter().map(|p| p.1).min()?;
+        let max_y = positions.iter().map(|p| p.1).max()?;
+        let grid = Grid {
+            origin: (min_x, min_y),
+            width: max_x - min_x + 1,
+            height: max_y - min_y + 1,
+        };
+        let mut in_bounds = vec![false; grid.len()];
+        for &p in &positions {
+            in_bounds[grid.index(p).expect("inside its own bounding box")] = true;
+        }
+        Some(Footprint {
+            grid,
+            in_bounds,
+            positions,
+        })
+    }
     /// Number of in-bounds cells that 8-neighbour moves cannot reach from `start`.
     pub fn unreachable_from(&self, start: Position) -> usize {
         let Some(first) = self.grid.index(start).filter(|&i| self.in_bounds[i]) else {

@@ -24,7 +24,7 @@ fn config(drones: u32) -> ScenarioConfig {
 }
 
 fn policy(name: &str, drones: u32) -> Box<dyn Policy> {
-    build(&PolicySpec::named(name), &PolicyContext { drones, seed: 0 }).unwrap()
+    build(&PolicySpec::named(name), &PolicyContext::new(drones, 0)).unwrap()
 }
 
 /// Runs `name` as `oprc run --annotations` does and records the replay.

@@ -27,7 +27,7 @@ fn example(name: &str) -> Environment {
 /// Coverage time of one drone deployed at `start` under policy `spec`; `None` if it does not
 /// complete by the default time limit.
 fn coverage_time(env: &Environment, start: Position, spec: &PolicySpec, seed: u64) -> Option<Time> {
-    let policy = build(spec, &PolicyContext { drones: 1, seed }).expect("policy builds");
+    let policy = build(spec, &PolicyContext::new(1, seed)).expect("policy builds");
     let config = ScenarioConfig {
         start: Some(start),
         seed,
@@ -317,7 +317,7 @@ fn team_time(
     drones: u32,
     dropout: f64,
 ) -> Option<Time> {
-    let policy = build(spec, &PolicyContext { drones, seed: 1 }).expect("policy builds");
+    let policy = build(spec, &PolicyContext::new(drones, 1)).expect("policy builds");
     let config = ScenarioConfig {
         start: Some(start),
         drones,
@@ -484,14 +484,8 @@ fn every_policy_on_the_datasets_takes_at_least_the_bound() {
         .par_iter()
         .map(|(path, env, name, drones, dropout)| {
             let start = env.footprint().default_start();
-            let policy = build(
-                &PolicySpec::named(name),
-                &PolicyContext {
-                    drones: *drones,
-                    seed: 1,
-                },
-            )
-            .expect("policy builds");
+            let policy = build(&PolicySpec::named(name), &PolicyContext::new(*drones, 1))
+                .expect("policy builds");
             let config = ScenarioConfig {
                 drones: *drones,
                 dropout: *dropout,

@@ -63,7 +63,7 @@ fn rules_worked_example_covers_the_3x3_map_in_34_steps_as_told() {
     let mut spec = PolicySpec::named("script");
     spec.params
         .insert("script".into(), block(&doc, "rules-script").trim().into());
-    let policy = build(&spec, &PolicyContext { drones: 1, seed: 0 }).unwrap();
+    let policy = build(&spec, &PolicyContext::new(1, 0)).unwrap();
     let mut scenario = Scenario::new(env, policy, &ScenarioConfig::default()).unwrap();
     let info = |s: &Scenario<_>, p| s.world().info().get(p).unwrap();
     let far = PatchInfo::FullyObserved(Patch(DetailReq::Far));

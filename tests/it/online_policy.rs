@@ -54,10 +54,7 @@ fn run(env: &Arc<Environment>, config: &ScenarioConfig) -> Outcome {
 }
 
 fn run_policy(env: &Arc<Environment>, config: &ScenarioConfig, spec: PolicySpec) -> Outcome {
-    let ctx = PolicyContext {
-        drones: config.drones,
-        seed: config.seed,
-    };
+    let ctx = PolicyContext::new(config.drones, config.seed);
     let policy = build(&spec, &ctx).unwrap();
     Scenario::new(env.clone(), policy, config).unwrap().run().0
 }
@@ -286,7 +283,7 @@ fn online_plans_afresh_after_cleanup_for_the_next_map() {
     use oprc::world::WorldState;
     let first = load(&nominal("testMixed2.env"));
     let second = load(&nominal("testMixed15.env"));
-    let ctx = PolicyContext { drones: 3, seed: 0 };
+    let ctx = PolicyContext::new(3, 0);
     let policy = build(&PolicySpec::named("online"), &ctx).unwrap();
     let (done, mut policy) = Scenario::new(first, policy, &config(3)).unwrap().run();
     assert!(done.completed);

@@ -38,7 +38,7 @@ fn cleanup(policy: &mut Box<dyn PersistentPolicy>, drones: u32) {
 
 #[test]
 fn every_registered_policy_builds_with_its_defaults_except_script() {
-    let ctx = PolicyContext { drones: 2, seed: 0 };
+    let ctx = PolicyContext::new(2, 0);
     for entry in registry() {
         let built = build(&PolicySpec::named(entry.name), &ctx);
         assert_eq!(built.is_ok(), entry.name != "script", "{}", entry.name);
@@ -48,7 +48,7 @@ fn every_registered_policy_builds_with_its_defaults_except_script() {
 
 #[test]
 fn the_random_policy_is_reproducible_from_its_seed_and_covers_the_map() {
-    let ctx = PolicyContext { drones: 3, seed: 5 };
+    let ctx = PolicyContext::new(3, 5);
     let a = run(build(&PolicySpec::named("random"), &ctx).unwrap(), 3).0;
     let b = run(build(&PolicySpec::named("random"), &ctx).unwrap(), 3).0;
     assert_eq!(a, b);
@@ -64,7 +64,7 @@ fn the_random_policy_is_reproducible_from_its_seed_and_covers_the_map() {
 
 #[test]
 fn hover_is_a_random_choice_only_when_asked_for() {
-    let ctx = PolicyContext { drones: 1, seed: 0 };
+    let ctx = PolicyContext::new(1, 0);
     let hovers = |p: &PolicySpec| {
         let outcome = run(build(p, &ctx).unwrap(), 1).0;
         outcome
@@ -80,7 +80,7 @@ fn hover_is_a_random_choice_only_when_asked_for() {
 
 #[test]
 fn cleanup_restarts_a_script_and_continues_the_random_stream() {
-    let ctx = PolicyContext { drones: 1, seed: 0 };
+    let ctx = PolicyContext::new(1, 0);
     let script = spec("script", &[("script", "E E E N W W W N E E E".into())]);
     let (first, mut policy) = run(build(&script, &ctx).unwrap(), 1);
     cleanup(&mut policy, 1);
@@ -96,7 +96,7 @@ fn cleanup_restarts_a_script_and_continues_the_random_stream() {
 
 #[test]
 fn bad_policy_names_and_parameters_are_refused_clearly() {
-    let ctx = PolicyContext { drones: 1, seed: 0 };
+    let ctx = PolicyContext::new(1, 0);
     let err = |s: &PolicySpec| build(s, &ctx).err().expect("refused");
     assert!(matches!(
         err(&PolicySpec::named("lsp2")),

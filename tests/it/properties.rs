@@ -186,7 +186,7 @@ impl PolicyCase {
                 let mut spec = PolicySpec::named("random");
                 spec.params
                     .insert("hover".to_string(), serde_json::Value::Bool(*hover));
-                Box::new(build(&spec, &PolicyContext { drones, seed }).expect("random builds"))
+                Box::new(build(&spec, &PolicyContext::new(drones, seed)).expect("random builds"))
             }
         }
     }

@@ -21,10 +21,7 @@ const HSFP: &str = "1:Ascend 1:NE 1:Descend";
 
 fn record(env_text: &str, spec: PolicySpec, config: &ScenarioConfig) -> Replay {
     let env = env_file::parse(env_text).expect("test environment parses");
-    let ctx = PolicyContext {
-        drones: config.drones,
-        seed: config.seed,
-    };
+    let ctx = PolicyContext::new(config.drones, config.seed);
     let policy = build(&spec, &ctx).expect("test policy builds");
     let (outcome, _) = Scenario::new(Arc::new(env.clone()), policy, config)
         .expect("test scenario is valid")
@@ -432,7 +429,7 @@ fn a_scenario_resumed_from_a_snapshot_ends_as_the_uninterrupted_one_dropout_incl
         ..ScenarioConfig::default()
     };
     let spec = PolicySpec::named("random");
-    let ctx = PolicyContext { drones: 6, seed: 3 };
+    let ctx = PolicyContext::new(6, 3);
     let straight = Scenario::new(Arc::clone(&env), build(&spec, &ctx).unwrap(), &config)
         .unwrap()
         .run()

@@ -29,7 +29,7 @@ fn dataset_replay(name: &str, drones: u32, limit: Time) -> Replay {
         ..ScenarioConfig::default()
     };
     let spec = PolicySpec::named("random");
-    let policy = build(&spec, &PolicyContext { drones, seed: 0 }).unwrap();
+    let policy = build(&spec, &PolicyContext::new(drones, 0)).unwrap();
     let (outcome, _) = Scenario::new(Arc::new(env.clone()), policy, &config)
         .unwrap()
         .run();
@@ -95,7 +95,7 @@ fn square_replay(side: usize, drones: u32, steps: Time) -> Replay {
         ..ScenarioConfig::default()
     };
     let spec = PolicySpec::named("random");
-    let policy = build(&spec, &PolicyContext { drones, seed: 0 }).unwrap();
+    let policy = build(&spec, &PolicyContext::new(drones, 0)).unwrap();
     let (outcome, _) = Scenario::new(Arc::new(env.clone()), policy, &config)
         .unwrap()
         .run();

@@ -20,10 +20,7 @@ use oprc::world::{Drone, Failure, Scenario, ScenarioConfig};
 fn record(env_text: &str, policy: &str, config: &ScenarioConfig) -> Replay {
     let env = env_file::parse(env_text).unwrap();
     let spec = PolicySpec::named(policy);
-    let ctx = PolicyContext {
-        drones: config.drones,
-        seed: config.seed,
-    };
+    let ctx = PolicyContext::new(config.drones, config.seed);
     let policy = build(&spec, &ctx).unwrap();
     let (outcome, _) = Scenario::new(Arc::new(env.clone()), policy, config)
         .unwrap()
@@ -271,7 +268,7 @@ fn every_colour_a_map_uses_has_a_legend_entry_and_every_entry_is_shown() {
             ..ScenarioConfig::default()
         };
         let spec = PolicySpec::named("mstc");
-        let policy = build(&spec, &PolicyContext { drones: 2, seed: 0 }).unwrap();
+        let policy = build(&spec, &PolicyContext::new(2, 0)).unwrap();
         let mut scenario = Scenario::new(Arc::new(env.clone()), policy, &config).unwrap();
         let mut recorder = oprc::formats::replay::AnnotationRecorder::default();
         while !scenario.is_over() {
@@ -364,7 +361,7 @@ fn the_header_holds_the_replays_fields() {
             .insert("script".into(), "1:Ascend 1:NE 1:Descend".into());
         let env =
             env_file::parse(include_str!("../../environments/thesis-fig3-1-3x3.env")).unwrap();
-        let policy = build(&spec, &PolicyContext { drones: 1, seed: 0 }).unwrap();
+        let policy = build(&spec, &PolicyContext::new(1, 0)).unwrap();
         let config = ScenarioConfig::default();
         let (outcome, _) = Scenario::new(Arc::new(env.clone()), policy, &config)
             .unwrap()

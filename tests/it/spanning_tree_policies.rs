@@ -40,10 +40,7 @@ fn spec(policy: &str) -> PolicySpec {
 }
 
 fn run_with(env: &Arc<Environment>, policy: &str, config: &ScenarioConfig) -> Outcome {
-    let ctx = PolicyContext {
-        drones: config.drones,
-        seed: config.seed,
-    };
+    let ctx = PolicyContext::new(config.drones, config.seed);
     let policy = build(&spec(policy), &ctx).unwrap();
     Scenario::new(Arc::clone(env), policy, config)
         .unwrap()
@@ -264,7 +261,7 @@ fn a_failed_mstc_drone_hands_its_segment_to_another() {
 #[test]
 fn rebalancing_is_a_parameter_and_the_plain_algorithms_still_cover() {
     let env = load(&dataset("nominal/testMixed1.env"));
-    let ctx = PolicyContext { drones: 8, seed: 0 };
+    let ctx = PolicyContext::new(8, 0);
     let config = ScenarioConfig {
         drones: 8,
         dropout: 0.0005,
@@ -302,7 +299,7 @@ fn cleanup_plans_afresh_for_the_next_map() {
         drones: 3,
         ..ScenarioConfig::default()
     };
-    let ctx = PolicyContext { drones: 3, seed: 0 };
+    let ctx = PolicyContext::new(3, 0);
     for policy in FAMILY {
         let built = build(&PolicySpec::named(policy), &ctx).unwrap();
         let (_, mut carried) = Scenario::new(Arc::clone(&first), built, &config)

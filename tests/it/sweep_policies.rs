@@ -46,10 +46,7 @@ fn spec(name: &str, params: &[(&str, serde_json::Value)]) -> PolicySpec {
 }
 
 fn run_with(env: &Arc<Environment>, policy: &PolicySpec, config: &ScenarioConfig) -> Outcome {
-    let ctx = PolicyContext {
-        drones: config.drones,
-        seed: config.seed,
-    };
+    let ctx = PolicyContext::new(config.drones, config.seed);
     let policy = build(policy, &ctx).expect("the policy builds");
     let (outcome, _) = Scenario::new(env.clone(), policy, config)
         .expect("a valid scenario")
@@ -324,7 +321,7 @@ fn stealing_can_be_turned_off() {
 
 #[test]
 fn parameters_are_checked() {
-    let ctx = PolicyContext { drones: 1, seed: 0 };
+    let ctx = PolicyContext::new(1, 0);
     assert!(build(&spec("hsfp", &[("close_percent", 20.into())]), &ctx).is_ok());
     assert!(matches!(
         build(&spec("hsfp", &[("close_percent", 150.into())]), &ctx),
@@ -347,11 +344,7 @@ fn a_persistent_run_plans_each_map_afresh() {
     let second = map("examples/4.env");
     let config = ScenarioConfig::default();
     for policy in POLICIES {
-        let built = build(
-            &PolicySpec::named(policy),
-            &PolicyContext { drones: 1, seed: 0 },
-        )
-        .unwrap();
+        let built = build(&PolicySpec::named(policy), &PolicyContext::new(1, 0)).unwrap();
         let (_, mut carried) = Scenario::new(first.clone(), built, &config).unwrap().run();
         let world = oprc::world::WorldState::new(second.clone(), (0, 0), 1);
         carried.cleanup(&world.view(0));

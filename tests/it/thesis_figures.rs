@@ -13,7 +13,7 @@ fn coverage_time(map: &str, script: &str, stepping: Stepping) -> Time {
     let env = Arc::new(env_file::read(path.as_ref()).expect("named map parses"));
     let mut spec = PolicySpec::named("script");
     spec.params.insert("script".into(), script.into());
-    let policy = build(&spec, &PolicyContext { drones: 1, seed: 0 }).expect("script parses");
+    let policy = build(&spec, &PolicyContext::new(1, 0)).expect("script parses");
     let config = ScenarioConfig {
         stepping,
         ..ScenarioConfig::default()

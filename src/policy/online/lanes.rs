@@ -6,11 +6,11 @@
 
 use std::collections::VecDeque;
 
-use crate::planning::{GroundDistance, octile};
+use crate::planning::{GroundDistance, ground_within, octile};
 use crate::policy::crew::{Climb, Crew, Flight, Paths};
 use crate::world::{
-    Action, Altitude, Drone, DronePosition, DroneStatus, EnvironmentInfo, NextActions, PatchInfo,
-    Position, WorldView, find_drone,
+    Action, Altitude, Drone, DronePosition, DroneStatus, EnvironmentInfo, Footprint, NextActions,
+    PatchInfo, Position, Time, WorldView, block_around, find_drone,
 };
 
 use super::OnlineParams;
@@ -52,7 +52,9 @@ pub(super) struct Lanes {
 }
 
 impl Lanes {
-    pub(super) fn new(view: &WorldView<'_>, params: &OnlineParams) -> Lanes {
+    /// The plan for the drones of `view`, of the part of the map they can reach by `horizon`
+    /// (the scenario's time limit): a short run does not pay for planning a large map.
+    pub(super) fn new(view: &WorldView<'_>, params: &OnlineParams, horizon: Time) -> Lanes {
         let footprint = view.info.footprint();
         let drones = view.ensemble.iter().map(|&(d, _)| d.0).max().unwrap_or(1) as usize;
         let start = view
@@ -60,8 +62,10 @@ impl Lanes {
             .first()
             .map(|(_, s)| s.position().ground)
             .unwrap_or_else(|| footprint.default_start());
-        let ground = Ground::new(footprint);
-        let (rows, ends) = territories(footprint, start, drones, params.cell_cost, &ground);
+        let part = reachable_part(footprint, start, horizon);
+        let planned = part.as_ref().unwrap_or(footprint);
+        let ground = Ground::new(planned);
+        let (rows, ends) = territories(planned, start, drones, params.cell_cost, &ground);
         let mut begin = 0;
         let crew = Crew::new(ends.iter().enumerate().map(|(k, &end)| {
             let work = Work::new(piece_order(&rows, begin..end, start), params.window);
@@ -220,6 +224,27 @@ impl Lanes {
     }
 }
 
+/// The cells of `footprint` a drone starting at `start` can see by `horizon`: those it can
+/// reach by ground moves in that time and their neighbours. `None` when that is every cell,
+/// as on any map a scenario can complete within `horizon`, so such a plan is the same.
+fn reachable_part(footprint: &Footprint, start: Position, horizon: Time) -> Option<Footprint> {
+    // No shortest walk to a cell is longer than a diagonal move per cell.
+    if horizon >= 14 * footprint.len() as u64 {
+        return None;
+    }
+    let grid = footprint.grid();
+    let mut seen = vec![false; grid.len()];
+    for p in ground_within(footprint, start, horizon) {
+        for q in block_around(p) {
+            if let Some(i) = grid.index(q) {
+                seen[i] = true;
+            }
+        }
+    }
+    let part = footprint.restricted(|p| grid.index(p).is_some_and(|i| seen[i]))?;
+    (part.len() < footprint.len()).then_some(part)
+}
+
 /// The rows `piece` of `rows` in walking order, walked from whichever end is nearer `start`.
 fn piece_order(rows: &[Row], piece: std::ops::Range<usize>, start: Position) -> VecDeque<usize> {
     let mut order: VecDeque<usize> = piece.collect();
@@ -237,4 +262,26 @@ fn nearest_uncovered(info: &EnvironmentInfo, from: Position) -> Option<Position>
         .filter(|(_, i)| !i.is_fully_observed())
         .map(|(p, _)| p)
         .min_by_key(|&p| octile(from, p))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::formats::env_file::parse;
+
+    #[test]
+    fn a_short_horizon_plans_only_what_the_drones_can_see_by_then() {
+        let env = parse(&format!("{}\n", "L".repeat(100))).unwrap();
+        let footprint = env.footprint();
+        // Two moves East reach x = 2, from where x = 3 is seen.
+        let part = reachable_part(footprint, (0, 0), 20).expect("a part of the strip");
+        assert_eq!(part.positions(), &[(0, 0), (1, 0), (2, 0), (3, 0)]);
+        // From x = 98 the far end is seen: the whole strip, as when the horizon is unknown.
+        assert!(reachable_part(footprint, (0, 0), 980).is_none());
+        assert_eq!(
+            reachable_part(footprint, (0, 0), 970).map(|p| p.len()),
+            Some(99)
+        );
+        assert!(reachable_part(footprint, (0, 0), Time::MAX).is_none());
+    }
 }

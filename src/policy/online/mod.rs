@@ -72,7 +72,9 @@ mod team_tours;
 mod territory;
 mod work;
 
-use crate::world::{DetailReq, Drone, DronePosition, NextActions, PatchInfo, Position, WorldView};
+use crate::world::{
+    DetailReq, Drone, DronePosition, NextActions, PatchInfo, Position, Time, WorldView,
+};
 
 use super::mstc::low_sweep_from;
 use super::tour_follower::TourFollower;
@@ -103,8 +105,11 @@ impl NamedPolicy for OnlinePolicy {
     const NAME: &'static str = "online";
     const SUMMARY: &'static str = "re-plans as it learns: a dense map goes to one Low spanning-tree sweep, any other to balanced (diagonal) lane territories, scanned High or swept Low per region by the Close density seen, lone Close cells covered on the spot, the rest by short Close tours shared out afresh when the scan ends; work of failed and idle drones rebalanced";
     type Params = OnlineParams;
-    fn build(params: OnlineParams, _: &PolicyContext) -> Result<OnlinePolicy, PolicyError> {
-        Ok(OnlinePolicy::new(params))
+    fn build(params: OnlineParams, ctx: &PolicyContext) -> Result<OnlinePolicy, PolicyError> {
+        Ok(OnlinePolicy {
+            horizon: ctx.time_limit,
+            ..OnlinePolicy::new(params)
+        })
     }
 }
 
@@ -112,6 +117,8 @@ impl NamedPolicy for OnlinePolicy {
 #[derive(Clone, Debug)]
 pub struct OnlinePolicy {
     params: OnlineParams,
+    /// The scenario's time limit: the lanes cover what the drones can reach by then.
+    horizon: Time,
     plan: Option<Lanes>,
     /// The spanning-tree sweep at Low that covers a dense map instead of the lanes ([`dense`]).
     tree: Option<TourFollower>,
@@ -122,7 +129,8 @@ pub struct OnlinePolicy {
 }
 
 impl OnlinePolicy {
-    /// The policy with `params`; a window or a cell cost of 0 counts as 1.
+    /// The policy with `params`, planning for any time limit; a window or a cell cost of 0
+    /// counts as 1.
     pub fn new(params: OnlineParams) -> OnlinePolicy {
         OnlinePolicy {
             params: OnlineParams {
@@ -130,6 +138,7 @@ impl OnlinePolicy {
                 cell_cost: params.cell_cost.max(1),
                 ..params
             },
+            horizon: Time::MAX,
             plan: None,
             tree: None,
             judged: false,
@@ -148,9 +157,11 @@ impl OnlinePolicy {
 impl Policy for OnlinePolicy {
     fn next_move(&mut self, view: &WorldView<'_>) -> NextActions {
         let strategy = self.strategy();
-        let params = self.params;
+        let (params, horizon) = (self.params, self.horizon);
         let first = self.plan.is_none();
-        let plan = self.plan.get_or_insert_with(|| Lanes::new(view, &params));
+        let plan = self
+            .plan
+            .get_or_insert_with(|| Lanes::new(view, &params, horizon));
         if !self.judged {
             let dense = dense::looks_dense(view.info, params.dense_sample, params.dense_percent);
             self.judged = dense.is_some();

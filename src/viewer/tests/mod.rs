@@ -529,7 +529,7 @@ fn path_lines(s: &mut ViewerState) -> usize {
 fn a_toggles_the_running_policys_annotations_and_past_frames_keep_theirs() {
     let env = Arc::new(env_file::parse(THESIS_3X3).unwrap());
     let spec = PolicySpec::named("mstc");
-    let ctx = crate::policy::PolicyContext { drones: 1, seed: 0 };
+    let ctx = crate::policy::PolicyContext::new(1, 0);
     let policy = crate::policy::build(&spec, &ctx).unwrap();
     let session = Session::live(env, ScenarioConfig::default(), spec, policy).unwrap();
     let mut s = ViewerState::new(session, 640, 360);
