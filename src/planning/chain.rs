@@ -192,8 +192,10 @@ pub fn or_opt_runs<T, P: Copy>(
 /// where it is; after a move the runs from the earlier of the two places are looked at
 /// again (every move shortens the walk, so this ends). A ragged border leaves short nubs
 /// beside a lane that a detour from the lane reaches more cheaply than a jump there and
-/// back. `low` is a lower bound of `d` used to skip places that cannot win. Every run must
-/// be non-empty.
+/// back. `low` is a lower bound of `d` used to skip places that cannot win; it must be a
+/// metric (symmetric, with the triangle inequality), as the octile distance is, so that a
+/// whole run whose stops all lie too far away is skipped at once. Every run must be
+/// non-empty.
 ///
 /// ```
 /// use oprc::planning::or_opt_into_runs;
@@ -213,6 +215,19 @@ pub fn or_opt_into_runs<T, P: Copy>(
     let tail = |s: &[T]| at(&s[s.len() - 1]);
     // Signed: leaving a run out can lengthen the chain (its ends need not lie on the way).
     let d = |a: P, b: P| d(a, b) as i64;
+    let low = |a: P, b: P| low(a, b) as i64;
+    // Per run, the distances between its consecutive stops and how far its stops lie from
+    // its head, kept beside the chain as runs are split and moved.
+    let shape = |run: &[T]| {
+        let steps: Vec<i64> = run.windows(2).map(|w| d(at(&w[0]), at(&w[1]))).collect();
+        let reach = run
+            .iter()
+            .map(|s| low(at(&run[0]), at(s)))
+            .max()
+            .unwrap_or(0);
+        RunShape { steps, reach }
+    };
+    let mut shapes: Vec<RunShape> = chain.iter().map(|run| shape(run)).collect();
     let mut k = 0;
     while k < chain.len() {
         let before = if k == 0 { from } else { tail(&chain[k - 1]) };
@@ -222,15 +237,24 @@ pub fn or_opt_into_runs<T, P: Copy>(
         // The cheapest place elsewhere: (extra cost, run, cut, reversed).
         let mut best: Option<(i64, usize, usize, bool)> = None;
         for (j, run) in chain.iter().enumerate() {
-            if j == k {
+            if j == k || run.len() < 2 {
+                continue;
+            }
+            let shape = &shapes[j];
+            // Every stop of the run lies within `reach` of its head, so no place in it
+            // costs less than this (each term of a place's bound is at least 0).
+            let c = head(run);
+            let far = (low(c, h) - shape.reach).max(0) + (low(c, t) - shape.reach).max(0);
+            let longest = shape.steps.iter().copied().max().unwrap_or(0);
+            if far - longest >= best.map_or(gain, |(e, ..)| e.min(gain)) {
                 continue;
             }
             for cut in 1..run.len() {
                 let (a, b) = (at(&run[cut - 1]), at(&run[cut]));
-                let ab = d(a, b);
+                let ab = shape.steps[cut - 1];
                 for reversed in [false, true] {
                     let (first, last) = if reversed { (t, h) } else { (h, t) };
-                    let bound = low(a, first) as i64 + low(last, b) as i64 - ab;
+                    let bound = low(a, first) + low(last, b) - ab;
                     if bound >= best.map_or(gain, |(e, ..)| e.min(gain)) {
                         continue;
                     }
@@ -244,11 +268,15 @@ pub fn or_opt_into_runs<T, P: Copy>(
         match best {
             Some((extra, j, cut, reversed)) if extra < gain => {
                 let mut nub = chain.remove(k);
+                shapes.remove(k);
                 if reversed {
                     nub.reverse();
                 }
                 let j = if j > k { j - 1 } else { j };
                 let rest = chain[j].split_off(cut);
+                shapes[j] = shape(&chain[j]);
+                shapes.insert(j + 1, shape(&nub));
+                shapes.insert(j + 2, shape(&rest));
                 chain.insert(j + 1, nub);
                 chain.insert(j + 2, rest);
                 k = k.min(j);
@@ -256,4 +284,11 @@ pub fn or_opt_into_runs<T, P: Copy>(
             _ => k += 1,
         }
     }
+}
+
+/// What [`or_opt_into_runs`] keeps of a run: the distance between each two consecutive
+/// stops, and the farthest (by the lower bound) any stop lies from the first.
+struct RunShape {
+    steps: Vec<i64>,
+    reach: i64,
 }

@@ -19,6 +19,36 @@ pub(super) fn short_tour(
     open_tour(footprint, from, cells, &mut dist, KICKS, SEED)
 }
 
+/// The last tour [`short_tour`] gave for one drone's Close cells and what it was asked:
+/// the idle drones weighing a busy drone's tour ask for it again and again while it has rows
+/// left (and the tour is not kept), each time through the same cells from the same place.
+#[derive(Clone, Debug, Default)]
+pub(super) struct TourMemo {
+    asked: Option<(Position, Vec<Position>)>,
+    tour: Vec<Position>,
+}
+
+impl TourMemo {
+    /// [`short_tour`], or the tour it gave last when asked the same.
+    pub(super) fn short_tour(
+        &mut self,
+        info: &EnvironmentInfo,
+        distance: &mut GroundDistance,
+        from: Position,
+        cells: &[Position],
+    ) -> Vec<Position> {
+        if self
+            .asked
+            .as_ref()
+            .is_none_or(|(f, c)| *f != from || c != cells)
+        {
+            self.tour = short_tour(info, distance, from, cells);
+            self.asked = Some((from, cells.to_vec()));
+        }
+        self.tour.clone()
+    }
+}
+
 /// Kicks of the iterated local search in [`short_tour`].
 const KICKS: usize = 100;
 

@@ -49,6 +49,9 @@ pub(super) struct Lanes {
     pub ground: Ground,
     /// Estimated steps per cell of a row ([`OnlineParams::cell_cost`]).
     pub cell_cost: u64,
+    /// The cells not covered when an idle drone last looked for one ([`nearest_uncovered`]),
+    /// in footprint order; listed the first time.
+    uncovered: Option<Vec<Position>>,
 }
 
 impl Lanes {
@@ -81,6 +84,7 @@ impl Lanes {
             shared: 0,
             ground,
             cell_cost: params.cell_cost,
+            uncovered: None,
         };
         // Drones absent from the first view (a persistent run's earlier failures) leave
         // their pieces to the others.
@@ -208,7 +212,7 @@ impl Lanes {
                     // Nothing left worth splitting: help with the endgame by covering the
                     // nearest cell not yet covered (whoever planned it skips it later), which
                     // beats waiting.
-                    DronePosition::low(nearest_uncovered(info, at.ground)?)
+                    DronePosition::low(nearest_uncovered(info, &mut self.uncovered, at.ground)?)
                 }
             };
             let member = &mut self.crew.members[k];
@@ -256,12 +260,22 @@ fn piece_order(rows: &[Row], piece: std::ops::Range<usize>, start: Position) -> 
     order
 }
 
-/// The nearest cell anywhere that is not covered yet.
-fn nearest_uncovered(info: &EnvironmentInfo, from: Position) -> Option<Position> {
-    info.cells()
-        .filter(|(_, i)| !i.is_fully_observed())
-        .map(|(p, _)| p)
-        .min_by_key(|&p| octile(from, p))
+/// The nearest cell anywhere that is not covered yet (ties to the first in footprint
+/// order). `listed` holds the cells left uncovered at the last call, so that the idle drones
+/// of an endgame look through what is left rather than through the whole map.
+fn nearest_uncovered(
+    info: &EnvironmentInfo,
+    listed: &mut Option<Vec<Position>>,
+    from: Position,
+) -> Option<Position> {
+    let uncovered = listed.get_or_insert_with(|| {
+        info.cells()
+            .filter(|(_, i)| !i.is_fully_observed())
+            .map(|(p, _)| p)
+            .collect()
+    });
+    uncovered.retain(|&p| !info.get(p).is_some_and(PatchInfo::is_fully_observed));
+    uncovered.iter().copied().min_by_key(|&p| octile(from, p))
 }
 
 #[cfg(test)]

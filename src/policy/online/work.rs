@@ -12,7 +12,7 @@ use crate::policy::crew::{Member, Share};
 use crate::world::{DronePosition, PatchInfo, Position, WorldView, find_drone};
 
 use super::OnlineParams;
-use super::close_tour::short_tour;
+use super::close_tour::TourMemo;
 use super::rows::{Row, jump};
 use super::scan::ScanWalk;
 use super::strategy::{DensityWindow, Mode};
@@ -41,6 +41,8 @@ pub(super) struct Work {
     /// Whether it has taken work from another drone; it then hands no rows over
     /// ([`super::hand_over`]): it would give back the far rows it took.
     pub took_over: bool,
+    /// The tour last worked out for `close` while it was not kept ([`fair_close_keep`]).
+    tour_memo: TourMemo,
 }
 
 impl Work {
@@ -54,6 +56,7 @@ impl Work {
             window: DensityWindow::new(window),
             scan: ScanWalk::default(),
             took_over: false,
+            tour_memo: TourMemo::default(),
         }
     }
 }
@@ -243,7 +246,10 @@ fn fair_close_keep(
         .retain(|&c| !info.get(c).is_some_and(PatchInfo::is_fully_observed));
     if !work.toured {
         let cells: Vec<Position> = work.close.drain(..).collect();
-        work.close = short_tour(info, ctx.distance, from, &cells).into();
+        work.close = work
+            .tour_memo
+            .short_tour(info, ctx.distance, from, &cells)
+            .into();
         // The tour is from where the rows end: it stays right until new cells join.
         work.toured = work.rows.is_empty() && work.current.is_none();
     }
