@@ -20,6 +20,7 @@ mod render;
 mod render_speed;
 mod replays;
 mod rules;
+mod scaling;
 mod screen;
 mod spanning_tree_policies;
 mod sweep_policies;
