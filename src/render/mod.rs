@@ -8,6 +8,7 @@
 
 pub mod clip;
 pub mod cpu;
+pub mod flatten;
 pub mod font;
 pub mod frame;
 pub mod header;

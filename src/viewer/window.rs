@@ -466,7 +466,7 @@ async fn main_loop(mut state: ViewerState, opening: std::time::Instant) -> anyho
                 }
             }
         }
-        let scene = state.scene();
+        let scene = crate::render::flatten::flatten(&state.scene());
         macroquad::prelude::clear_background(mq(scene.background));
         drawer.draw(&scene);
         if timing {
@@ -526,6 +526,7 @@ pub fn render_offscreen(
             camera.render_target = Some(target.clone());
             let mut i = 0;
             while let Some(scene) = make(i) {
+                let scene = crate::render::flatten::flatten(&scene);
                 set_camera(&camera);
                 macroquad::prelude::clear_background(mq(scene.background));
                 drawer.draw(&scene);

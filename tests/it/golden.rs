@@ -13,8 +13,10 @@
 use std::path::{Path, PathBuf};
 
 use oprc::formats::replay;
+use oprc::render::flatten::flatten;
 use oprc::render::{
-    CpuRenderer, Image, Layout, RunInfo, ScreenOptions, Timeline, decode_png, encode_png,
+    CpuRenderer, Image, Layout, Rect, RunInfo, Scene, ScreenOptions, Timeline, decode_png,
+    encode_png,
 };
 
 /// The largest difference in a channel that still matches.
@@ -28,6 +30,11 @@ fn golden(name: &str) -> PathBuf {
 
 /// The picture of the stored replays `names` at `t`, as `oprc export` draws it.
 fn draw(names: &[&str], t: u64, width: u32, height: u32, annotations: bool) -> Image {
+    CpuRenderer::new().render(&scene(names, t, width, height, annotations))
+}
+
+/// The scene of the stored replays `names` at `t`.
+fn scene(names: &[&str], t: u64, width: u32, height: u32, annotations: bool) -> Scene {
     let replays: Vec<replay::Replay> = names
         .iter()
         .map(|n| replay::read(&golden(n)).unwrap())
@@ -45,7 +52,7 @@ fn draw(names: &[&str], t: u64, width: u32, height: u32, annotations: bool) -> I
         ..ScreenOptions::default()
     };
     let screen = oprc::render::screen::of_timelines(&Layout::new(width, height), &runs, &options);
-    CpuRenderer::new().render(&screen.scene)
+    screen.scene
 }
 
 /// Compares `image` with the stored `name`, or stores it when blessing.
@@ -110,4 +117,39 @@ fn compare_mode_of_two_policies_on_test_mixed1_at_t_1200() {
         false,
     );
     check("testMixed1-compare-t1200.png", &image);
+}
+
+/// The pixels a scene's commands cover, summed (what a GPU rasteriser pays for).
+fn paint(scene: &Scene) -> f32 {
+    let window = Rect::new(0.0, 0.0, scene.width as f32, scene.height as f32);
+    scene
+        .commands
+        .iter()
+        .filter_map(|c| c.bounds().intersect(&window))
+        .map(|r| r.w * r.h)
+        .sum()
+}
+
+#[test]
+fn the_window_draws_the_same_pixels_with_the_panels_folded_into_the_background() {
+    let cases: [(&[&str], u64, bool); 3] = [
+        (&["hsfp-3x3.json"], 10, false),
+        (&["testMixed1-online.json"], 1200, true),
+        (
+            &["testMixed1-online.json", "testMixed1-mstc.json"],
+            1200,
+            false,
+        ),
+    ];
+    for (names, t, annotations) in cases {
+        let s = scene(names, t, 1280, 720, annotations);
+        let f = flatten(&s);
+        let mut cpu = CpuRenderer::new();
+        assert!(
+            cpu.render(&s).rgba == cpu.render(&f).rgba,
+            "{names:?}: the flattened scene draws other pixels"
+        );
+        let saved = (paint(&s) - paint(&f)) / (1280.0 * 720.0);
+        assert!(saved > 0.5, "{names:?}: {saved:.2} of a window less paint");
+    }
 }
