@@ -122,10 +122,7 @@ fn run_config() -> ScenarioConfig {
 fn random_policy() -> Box<dyn policy::PersistentPolicy> {
     policy::build(
         &PolicySpec::named("random"),
-        &PolicyContext {
-            drones: DRONES,
-            seed: 0,
-        },
+        &PolicyContext::new(DRONES, 0),
     )
     .expect("the random policy builds")
 }

@@ -109,6 +109,7 @@ fn fly(spec: &PolicySpec, config: &ScenarioConfig) -> Result<Replay, Box<dyn std
     let ctx = PolicyContext {
         drones: config.drones,
         seed: config.seed,
+        time_limit: config.time_limit,
     };
     let policy = entry.build(spec, &ctx)?;
     let (outcome, _policy) = Scenario::new(env.clone(), policy, config)?.run();
