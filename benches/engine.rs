@@ -120,11 +120,8 @@ fn run_config() -> ScenarioConfig {
 }
 
 fn random_policy() -> Box<dyn policy::PersistentPolicy> {
-    policy::build(
-        &PolicySpec::named("random"),
-        &PolicyContext::new(DRONES, 0),
-    )
-    .expect("the random policy builds")
+    policy::build(&PolicySpec::named("random"), &PolicyContext::new(DRONES, 0))
+        .expect("the random policy builds")
 }
 
 /// Runs `random` on every map and records the replays. Maps the engine refuses are reported
