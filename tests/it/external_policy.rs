@@ -213,17 +213,57 @@ fn a_program_that_prints_a_huge_line_ends_the_scenario() {
     );
 }
 
+/// SPEC section 3 holds for programs too: a command for a drone that does not exist, has
+/// failed or is busy is rejected and counted, never an error; `oprc verify` counts the
+/// replay's commands the same way.
 #[test]
-fn a_program_that_commands_an_unknown_drone_ends_the_scenario() {
+fn commands_for_missing_failed_or_busy_drones_are_rejected_and_counted() {
     let p = Programs::new();
+    // Drone 1 ascends and descends (busy most steps) while drone 2 hovers, so the program is
+    // asked every step; every reply also commands drone 1 (busy, or a second command) and a
+    // drone 999999; drone 2 fails at t = 5 and is commanded to the end.
     let stranger = p.python(
         "stranger.py",
-        "import sys\nfor line in sys.stdin:\n    print('{\"commands\": [[99, \"Hover\"]]}', flush=True)\n",
+        "import json, sys\nfor line in sys.stdin:\n    d = {x['id']: x for x in json.loads(line)['drones']}\n    one = [[1, {'MoveVertical': 'Ascend' if d[1]['alt'] == 'Low' else 'Descend'}]] if d[1]['busy'] == 0 else []\n    print(json.dumps({'commands': one + [[1, 'Hover'], [999999, 'Hover'], [2, 'Hover']]}), flush=True)\n",
     );
-    assert_run_fails(
+    let replay = p.path("r.json");
+    let line = run_json(&[
+        &map("examples/lspIdeal.env"),
+        "--policy",
         &stranger,
-        "it commanded drone 99, which is not among the operational drones",
-        QUICK,
+        "--drones",
+        "2",
+        "--fail",
+        "2@5",
+        "--time-limit",
+        "60",
+        "--replay",
+        replay.to_str().unwrap(),
+    ]);
+    assert_eq!(line["completed"], false, "{line}");
+    assert_eq!(line["time"], 60, "{line}");
+    assert_eq!(line["failures"], 1, "{line}");
+    let recorded = oprc::formats::replay::read(&replay).unwrap();
+    // Every reply holds at least two rejected commands (drone 1's second one, drone
+    // 999999's) and, after t = 5, a third (the failed drone 2's).
+    let asked = recorded.history.len() as u64;
+    let after_failure = recorded.history.iter().filter(|e| e.t >= 5).count() as u64;
+    assert!(after_failure > 0, "{line}");
+    assert_eq!(
+        line["rejected"].as_u64(),
+        Some(2 * asked + after_failure),
+        "{line}"
+    );
+    assert!(line["decisions"].as_u64() > Some(0), "{line}");
+    let verified = oprc(&["verify", replay.to_str().unwrap()]);
+    assert!(
+        verified.status.success(),
+        "{}",
+        String::from_utf8_lossy(&verified.stdout)
+    );
+    assert_eq!(
+        recorded.stats.map(|s| s.rejected),
+        line["rejected"].as_u64()
     );
 }
 
