@@ -5,6 +5,7 @@ mod batch;
 mod bound;
 mod demo;
 mod export;
+mod flags;
 mod generate;
 mod run;
 mod summarize;
@@ -77,7 +78,9 @@ pub fn main() -> i32 {
             .location()
             .map(|l| format!(" at {}:{}", l.file(), l.line()))
             .unwrap_or_default();
-        eprintln!("oprc: internal error{at}: {message} (this is a bug in oprc; please report it)");
+        say(&format!(
+            "oprc: internal error{at}: {message} (this is a bug in oprc; please report it)"
+        ));
     }));
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
@@ -101,9 +104,18 @@ pub fn main() -> i32 {
         Ok(code) => code,
         Err(e) => {
             report(&e);
-            1
+            if flags::is_bad_flag(&e) { 2 } else { 1 }
         }
     }
+}
+
+/// Writes one line to stderr. A stderr that cannot be written (closed, a full disk) loses
+/// the line rather than ending oprc with a panic, as `eprintln!` would.
+pub(crate) fn say(line: &str) {
+    let mut err = std::io::stderr().lock();
+    let _ = err
+        .write_all(line.as_bytes())
+        .and_then(|_| err.write_all(b"\n"));
 }
 
 /// Help and version go to stdout as clap writes them; every other clap error is cut to its
@@ -111,15 +123,20 @@ pub fn main() -> i32 {
 fn usage_error(e: clap::Error) -> i32 {
     use clap::error::ErrorKind;
     match e.kind() {
-        ErrorKind::DisplayHelp
-        | ErrorKind::DisplayVersion
-        | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
-            let _ = e.print();
-            if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
-                2
-            } else {
-                0
+        ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
+            // 0 only when the text was written: `oprc --help > /dev/full` fails.
+            let written = e.print().and_then(|_| std::io::stdout().flush());
+            match written {
+                Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+                    say(&format!("oprc: cannot write the help: {e}"));
+                    1
+                }
+                _ => 0,
             }
+        }
+        ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            let _ = e.print();
+            2
         }
         _ => {
             // clap's message is its first paragraph (a missing argument is named on the
@@ -132,7 +149,7 @@ fn usage_error(e: clap::Error) -> i32 {
                 .collect();
             let message = message.join(" ");
             let message = message.strip_prefix("error: ").unwrap_or(&message);
-            eprintln!("oprc: {message} (see 'oprc --help')");
+            say(&format!("oprc: {message} (see 'oprc --help')"));
             2
         }
     }
@@ -151,10 +168,10 @@ pub(crate) fn report(e: &anyhow::Error) {
             line.push_str(&text);
         }
     }
-    eprintln!(
+    say(&format!(
         "oprc: {}",
         line.split_whitespace().collect::<Vec<_>>().join(" ")
-    );
+    ));
 }
 
 /// Prints to stdout; a closed pipe (`oprc … | head`) is not an error.

@@ -7,14 +7,17 @@ use std::time::Instant;
 use anyhow::{Context, bail};
 use clap::Args;
 
+use super::flags::{bad_flag, check_failures, check_policy, policy_error};
 use crate::bound::lower_bound;
 use crate::formats::atomic::write_atomically;
 use crate::formats::env_file;
 use crate::formats::replay::{self, AnnotationRecorder, Replay};
 use crate::formats::result_line::ResultLine;
-use crate::policy::{PersistentPolicy, PolicyContext, PolicySpec, build, external, parse_param};
+use crate::policy::{
+    PersistentPolicy, PolicyContext, PolicyError, PolicySpec, build, external, parse_param,
+};
 use crate::world::{
-    DEFAULT_TIME_LIMIT, Drone, Failure, MAX_DRONES, MAX_TIME_LIMIT, Position, Scenario,
+    DEFAULT_TIME_LIMIT, Drone, EnvError, Failure, MAX_DRONES, MAX_TIME_LIMIT, Position, Scenario,
     ScenarioConfig, ScenarioError, Stepping, Time,
 };
 
@@ -27,7 +30,8 @@ pub struct RunArgs {
     policy: Option<String>,
     /// Seconds an external policy (`cmd:PROGRAM ARGS…`) has to answer one decision
     /// (default 5).
-    #[arg(long, value_name = "SECONDS")]
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true,
+          value_parser = super::flags::parse_seconds)]
     policy_timeout: Option<f64>,
     /// A policy parameter; the value is JSON when it parses as JSON, else a string.
     #[arg(long = "param", value_name = "KEY=VALUE", value_parser = parse_param_arg)]
@@ -132,10 +136,10 @@ pub(super) fn save_policy_state(
     name: &str,
 ) -> anyhow::Result<()> {
     let Some(state) = state else {
-        bail!(
-            "policy '{name}' learns nothing across scenarios: no state to write to {}",
+        return Err(bad_flag(format!(
+            "--save-policy-state {}: policy '{name}' learns nothing across scenarios, so there is no state to write",
             path.display()
-        );
+        )));
     };
     let mut text = serde_json::to_string_pretty(&state)?;
     text.push('\n');
@@ -147,10 +151,10 @@ pub(super) fn save_policy_state(
 pub(super) fn external_timeout(spec: &mut PolicySpec, timeout: Option<f64>) -> anyhow::Result<()> {
     if let Some(seconds) = timeout {
         if !spec.name.starts_with(external::PREFIX) {
-            bail!(
-                "--policy-timeout is for external policies (--policy \"cmd:PROGRAM ARGS\"), not '{}'",
+            return Err(bad_flag(format!(
+                "--policy-timeout {seconds} is for external policies (--policy \"cmd:PROGRAM ARGS\"), not '{}'",
                 spec.name
-            );
+            )));
         }
         spec.params.insert("timeout".into(), seconds.into());
     }
@@ -162,7 +166,9 @@ impl RunArgs {
         let scripted = self.script.is_some() || self.script_file.is_some();
         let name = match (&self.policy, scripted) {
             (Some(p), true) if p != "script" => {
-                bail!("--script and --script-file are for --policy script, not '{p}'")
+                return Err(bad_flag(format!(
+                    "--script and --script-file are for --policy script, not '{p}'"
+                )));
             }
             (Some(p), _) => p.clone(),
             (None, true) => "script".to_string(),
@@ -199,17 +205,31 @@ pub fn run(args: RunArgs) -> anyhow::Result<i32> {
             Stepping::EventDriven
         },
     };
-    let mut policy = build(
-        &spec,
-        &PolicyContext {
-            drones: args.drones,
-            seed: args.seed,
-        },
-    )?;
+    check_failures(&args.fail, args.drones)?;
+    check_policy(&spec)?;
+    let context = PolicyContext {
+        drones: args.drones,
+        seed: args.seed,
+    };
+    // Commands read from --script-file make a bad file, not a bad flag.
+    let mut policy = build(&spec, &context).map_err(|e| match (&e, &args.script_file) {
+        (PolicyError::Script(_), Some(path)) => {
+            anyhow::Error::from(e).context(format!("script file {}", path.display()))
+        }
+        _ => policy_error(e),
+    })?;
     if let Some(path) = &args.policy_state {
         restore_policy_state(path, policy.as_mut(), &spec.name)?;
     }
     let mut scenario = Scenario::new(Arc::clone(&env), policy, &config).map_err(|e| match e {
+        ScenarioError::Environment(EnvError::StartOutOfBounds(_)) if args.start.is_some() => {
+            bad_flag(format!(
+                "--start {}: {e} in environment file {}",
+                args.start
+                    .map_or(String::new(), |(x, y)| format!("{x},{y}")),
+                args.env.display()
+            ))
+        }
         ScenarioError::Environment(_) => {
             anyhow::Error::from(e).context(format!("environment file {}", args.env.display()))
         }

@@ -6,7 +6,7 @@ use std::time::Instant;
 use anyhow::Context;
 use clap::Args;
 
-use crate::formats::replay;
+use crate::formats::replay::{self, Programs, RerunError};
 
 #[derive(Args, Debug)]
 pub struct VerifyArgs {
@@ -20,11 +20,21 @@ pub struct VerifyArgs {
     /// it records the same replay, byte for byte.
     #[arg(long)]
     rerun: bool,
+    /// With --rerun: start the program a replay's external policy (`cmd:…`) names. Without
+    /// it such a replay is not re-run: a replay, often someone else's, never starts a program
+    /// by itself.
+    #[arg(long, requires = "rerun")]
+    allow_cmd: bool,
 }
 
 pub fn run(args: VerifyArgs) -> anyhow::Result<i32> {
     let clock = Instant::now();
-    let (mut ok, mut mismatched, mut unreadable) = (0usize, 0usize, 0usize);
+    let (mut ok, mut mismatched, mut unreadable, mut refused) = (0usize, 0usize, 0usize, 0usize);
+    let programs = if args.allow_cmd {
+        Programs::Allow
+    } else {
+        Programs::Refuse
+    };
     let mut out = String::new();
     for path in &args.replays {
         let checked = replay::read(path)
@@ -32,11 +42,18 @@ pub fn run(args: VerifyArgs) -> anyhow::Result<i32> {
             .and_then(|r| {
                 let check = || -> anyhow::Result<Vec<String>> {
                     let mut problems = r.verify()?;
-                    if args.rerun && r.rerun()?.to_json() != r.to_json() {
-                        problems.push(format!(
-                            "running policy '{}' again with seed {} records a different replay",
-                            r.policy.name, r.seed
-                        ));
+                    if args.rerun {
+                        let again = r.rerun(programs)?;
+                        if again.replay.to_json() != r.to_json() {
+                            let mut problem = format!(
+                                "running policy '{}' again with seed {} records a different replay",
+                                r.policy.name, r.seed
+                            );
+                            if let Some((error, t)) = &again.error {
+                                problem.push_str(&format!(": it stopped at t = {t}: {error}"));
+                            }
+                            problems.push(problem);
+                        }
                     }
                     Ok(problems)
                 };
@@ -68,19 +85,38 @@ pub fn run(args: VerifyArgs) -> anyhow::Result<i32> {
                 ));
             }
             Err(e) => {
-                unreadable += 1;
+                let program = e.chain().any(|c| {
+                    matches!(
+                        c.downcast_ref::<RerunError>(),
+                        Some(RerunError::ProgramNotAllowed(_))
+                    )
+                });
+                if program {
+                    refused += 1;
+                } else {
+                    unreadable += 1;
+                }
                 super::report(&e);
             }
         }
     }
     // One replay's line says it all; several get a summary.
     if args.replays.len() > 1 {
+        let not_rerun = if refused > 0 {
+            format!(", {refused} not re-run (their policy is a program; see --allow-cmd)")
+        } else {
+            String::new()
+        };
         out.push_str(&format!(
-        "verified {} replays: {ok} ok, {mismatched} mismatched, {unreadable} unreadable ({:.3} s)\n",
-        args.replays.len(),
-        clock.elapsed().as_secs_f64()
-    ));
+            "verified {} replays: {ok} ok, {mismatched} mismatched, {unreadable} unreadable{not_rerun} ({:.3} s)\n",
+            args.replays.len(),
+            clock.elapsed().as_secs_f64()
+        ));
     }
     super::emit(&out)?;
-    Ok(if mismatched + unreadable == 0 { 0 } else { 1 })
+    Ok(if mismatched + unreadable + refused == 0 {
+        0
+    } else {
+        1
+    })
 }

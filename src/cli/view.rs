@@ -6,10 +6,15 @@ use std::sync::Arc;
 use anyhow::{Context, bail};
 use clap::Args;
 
+use super::flags;
 use crate::formats::{env_file, replay};
-use crate::policy::{PolicyContext, PolicySpec, build, registry::registry};
+use crate::policy::{
+    PersistentPolicy, PolicyContext, PolicySpec, build, external, registry::registry,
+};
 use crate::viewer::{Session, ViewerState};
-use crate::world::{DEFAULT_TIME_LIMIT, Failure, Scenario, ScenarioConfig, Time};
+use crate::world::{
+    DEFAULT_TIME_LIMIT, Environment, Failure, MAX_TIME_LIMIT, Scenario, ScenarioConfig, Time,
+};
 
 /// Window size at start.
 const WIDTH: u32 = 1280;
@@ -56,14 +61,18 @@ pub struct PlayArgs {
     #[arg(long = "fail", value_name = "ID@T", value_parser = super::run::parse_failure)]
     fail: Vec<Failure>,
     /// Stop an incomplete scenario at this time.
-    #[arg(long, default_value_t = DEFAULT_TIME_LIMIT, value_name = "T")]
+    #[arg(long, default_value_t = DEFAULT_TIME_LIMIT, value_name = "T",
+          value_parser = clap::value_parser!(u64).range(1..=MAX_TIME_LIMIT))]
     time_limit: Time,
 }
 
 fn open(state: ViewerState, title: &str) -> anyhow::Result<i32> {
     #[cfg(feature = "viewer")]
     {
-        crate::viewer::window::run(state, title)?;
+        // The display was probed; should miniquad still panic, the panic is one error line.
+        crate::batch::install_quiet_hook();
+        crate::batch::catch(|| crate::viewer::window::run(state, title))
+            .map_err(|why| anyhow::anyhow!("the viewer window failed: {why}"))??;
         Ok(0)
     }
     #[cfg(not(feature = "viewer"))]
@@ -77,56 +86,88 @@ fn open(state: ViewerState, title: &str) -> anyhow::Result<i32> {
 }
 
 /// Fails early, before any work, when the window cannot open.
-fn check_window() -> anyhow::Result<()> {
+pub(super) fn check_window() -> anyhow::Result<()> {
     #[cfg(feature = "viewer")]
     crate::viewer::window::check_display()?;
     Ok(())
 }
 
-fn live_session(
-    env_path: &Path,
-    spec: PolicySpec,
-    manual: bool,
-    config: ScenarioConfig,
-) -> anyhow::Result<Session> {
-    let env = Arc::new(env_file::read(env_path)?);
-    let context = || format!("environment file {}", env_path.display());
-    if manual {
-        return Session::manual(env, config).with_context(context);
-    }
-    let policy = build(
-        &spec,
-        &PolicyContext {
-            drones: config.drones,
-            seed: config.seed,
-        },
-    )?;
-    Session::live(env, config, spec, Box::new(policy)).with_context(context)
+/// The policy the flags name, built before the window is asked for so that a bad name or
+/// parameter is reported as such; an external program is only checked then, and started
+/// once the window can open.
+enum Pending {
+    Built(Box<dyn PersistentPolicy>),
+    Program(PolicySpec),
+    Manual,
 }
 
+impl Pending {
+    fn new(spec: &PolicySpec, manual: bool, config: &ScenarioConfig) -> anyhow::Result<Pending> {
+        if manual {
+            return Ok(Pending::Manual);
+        }
+        if spec.name.starts_with(external::PREFIX) {
+            flags::check_policy(spec)?;
+            return Ok(Pending::Program(spec.clone()));
+        }
+        Ok(Pending::Built(flags::build_policy(spec, &context(config))?))
+    }
+
+    /// The live session on `env`.
+    fn session(
+        self,
+        env: Arc<Environment>,
+        env_path: &Path,
+        spec: PolicySpec,
+        config: ScenarioConfig,
+    ) -> anyhow::Result<Session> {
+        let where_ = || format!("environment file {}", env_path.display());
+        let policy = match self {
+            Pending::Manual => return Session::manual(env, config).with_context(where_),
+            Pending::Built(policy) => policy,
+            Pending::Program(spec) => flags::build_policy(&spec, &context(&config))?,
+        };
+        Session::live(env, config, spec, Box::new(policy)).with_context(where_)
+    }
+}
+
+fn context(config: &ScenarioConfig) -> PolicyContext {
+    PolicyContext {
+        drones: config.drones,
+        seed: config.seed,
+    }
+}
+
+/// `oprc view`: the file is read (and refused) before the display is asked for.
 pub fn view(args: ViewArgs) -> anyhow::Result<i32> {
-    check_window()?;
     let is_env = args.file.extension().is_some_and(|e| e == "env");
     let session = if is_env {
+        let env = Arc::new(env_file::read(&args.file)?);
+        let spec = PolicySpec::named(&args.policy);
         let config = ScenarioConfig {
             drones: args.drones,
             seed: args.seed,
             ..ScenarioConfig::default()
         };
-        live_session(&args.file, PolicySpec::named(&args.policy), false, config)?
+        let pending = Pending::new(&spec, false, &config)?;
+        check_window()?;
+        pending.session(env, &args.file, spec, config)?
     } else {
         let recorded = replay::read(&args.file)?;
-        Session::from_replay(&recorded)
-            .with_context(|| format!("replay {}", args.file.display()))?
+        let session = Session::from_replay(&recorded)
+            .with_context(|| format!("replay {}", args.file.display()))?;
+        check_window()?;
+        session
     };
     let title = format!("oprc view {}", args.file.display());
     open(ViewerState::new(session, WIDTH, HEIGHT), &title)
 }
 
 pub fn play(args: PlayArgs) -> anyhow::Result<i32> {
-    check_window()?;
+    let env = Arc::new(env_file::read(&args.env)?);
     let mut spec = PolicySpec::named(&args.policy);
     spec.params.extend(args.params.iter().cloned());
+    flags::check_failures(&args.fail, args.drones)?;
     let config = ScenarioConfig {
         drones: args.drones,
         seed: args.seed,
@@ -135,7 +176,9 @@ pub fn play(args: PlayArgs) -> anyhow::Result<i32> {
         time_limit: args.time_limit,
         ..ScenarioConfig::default()
     };
-    let session = live_session(&args.env, spec, args.manual, config)?;
+    let pending = Pending::new(&spec, args.manual, &config)?;
+    check_window()?;
+    let session = pending.session(env, &args.env, spec, config)?;
     let mut state = ViewerState::new(session, WIDTH, HEIGHT);
     if args.manual {
         state.say("manual: select a drone (Tab) and press q w e a s d z x c, r, v; h for help");
@@ -159,9 +202,15 @@ pub fn demo_policy(preferred: &[&str]) -> Option<String> {
         .map(|s| s.to_string())
 }
 
-/// `oprc` alone: a replay computed now of 3 drones on a nominal-like map, in the window.
+/// `oprc` alone: a replay computed now of 3 drones on a nominal-like map, in the window; with
+/// no window to open, the terminal demo and one line saying what the window needs.
 pub fn demo() -> anyhow::Result<i32> {
-    check_window()?;
+    if let Err(why) = check_window() {
+        super::say(&format!(
+            "oprc: no viewer window: {why}; showing the terminal demo instead"
+        ));
+        return super::demo::run();
+    }
     let generator = crate::generate::Generator::from_json(DEMO_SPEC)?;
     let mut rng = crate::world::rng::seeded(DEMO_SEED, crate::world::rng::Stream::Generator);
     let env = Arc::new(generator.generate(&mut rng)?.env);

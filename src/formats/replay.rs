@@ -11,7 +11,9 @@ use thiserror::Error;
 
 use super::atomic::write_atomically;
 use super::env_file::{self, EnvFileError};
-use crate::policy::{Annotation, HistoryPlayback, PolicyContext, PolicyError, PolicySpec, build};
+use crate::policy::{
+    Annotation, HistoryPlayback, PolicyContext, PolicyError, PolicySpec, build, external,
+};
 use crate::world::{
     Environment, Failure, MAX_DRONES, MAX_TIME_LIMIT, MoveHistory, Outcome, Position, Scenario,
     ScenarioConfig, ScenarioError, Stepping, Time,
@@ -242,6 +244,28 @@ pub enum RerunError {
     Replay(#[from] ReplayError),
     #[error(transparent)]
     Policy(#[from] PolicyError),
+    #[error(
+        "its policy '{0}' is a program, which re-running would start; pass --allow-cmd if you \
+         trust this replay and that program"
+    )]
+    ProgramNotAllowed(String),
+}
+
+/// A recorded run done again: its replay, and why the policy stopped it, if it did.
+#[derive(Clone, Debug)]
+pub struct Rerun {
+    pub replay: Replay,
+    /// The policy's error ([`crate::world::Outcome::error`]) and the time it stopped at.
+    pub error: Option<(String, Time)>,
+}
+
+/// Whether [`Replay::rerun`] may start the program an external policy (`cmd:…`) names. A
+/// replay is data, often someone else's: the program it names runs only when the user says
+/// so.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Programs {
+    Refuse,
+    Allow,
 }
 
 /// A replay file that could not be read, with its path.
@@ -307,8 +331,13 @@ impl Replay {
     }
 
     /// Runs the recorded policy again, with the recorded seed and options, and records that
-    /// run: for a deterministic policy it equals this replay.
-    pub fn rerun(&self) -> Result<Replay, RerunError> {
+    /// run: for a deterministic policy it equals this replay. An external policy's program is
+    /// started only with [`Programs::Allow`]. A policy that fails again (a program that
+    /// crashes or hangs) says why in [`Rerun::error`].
+    pub fn rerun(&self, programs: Programs) -> Result<Rerun, RerunError> {
+        if programs == Programs::Refuse && self.policy.name.starts_with(external::PREFIX) {
+            return Err(RerunError::ProgramNotAllowed(self.policy.name.clone()));
+        }
         let env = self.environment()?;
         let config = self.config();
         let ctx = PolicyContext {
@@ -319,7 +348,10 @@ impl Replay {
         let (outcome, _) = Scenario::new(Arc::new(env.clone()), policy, &config)
             .map_err(ReplayError::from)?
             .run();
-        Ok(Replay::record(&env, &config, self.policy.clone(), &outcome))
+        Ok(Rerun {
+            replay: Replay::record(&env, &config, self.policy.clone(), &outcome),
+            error: outcome.error.clone().map(|e| (e, outcome.time)),
+        })
     }
 
     /// Reads replay JSON, refusing another format, a newer version and inconsistent fields.

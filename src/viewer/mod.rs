@@ -3,6 +3,8 @@
 //! the macroquad window (`window`, built with the feature `viewer`), which only translates
 //! input and draws the same [`Scene`](crate::render::Scene) the CPU renderer draws.
 
+#[cfg(feature = "viewer")]
+pub mod display;
 pub mod overlay;
 pub mod session;
 pub mod state;

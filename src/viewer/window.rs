@@ -23,15 +23,7 @@ use super::state::{Effect, Input, ViewerState};
 
 /// Why the window cannot open, checked before macroquad (which panics without a display).
 pub fn check_display() -> anyhow::Result<()> {
-    let set = |v: &str| std::env::var_os(v).is_some_and(|s| !s.is_empty());
-    if set("DISPLAY") || set("WAYLAND_DISPLAY") {
-        Ok(())
-    } else {
-        anyhow::bail!(
-            "no display to open the viewer window on (neither DISPLAY nor WAYLAND_DISPLAY is \
-             set); use `oprc export REPLAY --out DIR` to draw frames as PNG files instead"
-        )
-    }
+    super::display::check().map_err(Into::into)
 }
 
 fn conf(title: &str, width: u32, height: u32, visible: bool) -> macroquad::conf::Conf {

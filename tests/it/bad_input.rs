@@ -1,189 +1,16 @@
 //! Bad input to the `oprc` binary (SPEC section 9): every case must exit non-zero with one
 //! clear line on stderr, nothing on stdout, and no panic or backtrace.
 //!
-//! Exit codes, as `src/cli/mod.rs` gives them: 2 for usage errors that clap reports (unknown
-//! flag or subcommand, a value its parser refuses, a missing argument), 1 for everything
-//! found after parsing (files, policies, scripts, scenario checks).
+//! Exit codes, as `src/cli/mod.rs` gives them: 2 for a bad flag value (what clap refuses,
+//! and what is found wrong with a flag's value after parsing: an unknown policy or
+//! parameter, a script, a drone past `--drones`), 1 for bad files and failed checks.
 //!
 //! Each table runs every case and reports every failing one at the end, so one broken case
-//! does not hide the others.
-
-use std::path::Path;
-use std::time::Duration;
+//! does not hide the others (the harness is `cases.rs`).
 
 use serde_json::{Value, json};
 
-use crate::common::{Output, run_oprc_within};
-
-const DEADLINE: Duration = Duration::from_secs(60);
-/// The thesis's 3×3 map with a Close centre (`examples/4.env`).
-const FOUR: &str = "LLL\nLHL\nLLL\n";
-const HSFP: &str = "1:Ascend 1:NE 1:Descend";
-/// Exit code of clap usage errors.
-const USAGE: i32 = 2;
-/// Exit code of every other error.
-const ERROR: i32 = 1;
-
-impl Output {
-    fn describe(&self) -> String {
-        format!(
-            "exit code {:?}\n    stdout: {:?}\n    stderr: {:?}",
-            self.code, self.stdout, self.stderr
-        )
-    }
-}
-
-/// Runs `oprc ARGS` in `dir`; an `Err` when it does not finish within [`DEADLINE`].
-fn run_oprc(dir: &Path, args: &[String]) -> Result<Output, String> {
-    run_oprc_within(Some(dir), args, DEADLINE)
-}
-
-fn args(list: &[&str]) -> Vec<String> {
-    list.iter().map(|s| s.to_string()).collect()
-}
-
-/// One bad input: files to write into a fresh temporary folder, the command line (run in that
-/// folder), the exit code and fragments stderr must contain.
-struct Case {
-    name: &'static str,
-    files: Vec<(&'static str, Vec<u8>)>,
-    dirs: Vec<&'static str>,
-    args: Vec<String>,
-    code: i32,
-    fragments: Vec<String>,
-    /// Fragments that must appear exactly once (a message must not repeat itself).
-    once: Vec<String>,
-    /// Fragments stderr must not contain (a message must not blame the wrong thing).
-    without: Vec<String>,
-}
-
-impl Case {
-    fn new(name: &'static str, args: Vec<String>, code: i32, fragments: &[&str]) -> Case {
-        Case {
-            name,
-            files: Vec::new(),
-            dirs: Vec::new(),
-            args,
-            code,
-            fragments: fragments.iter().map(|s| s.to_string()).collect(),
-            once: Vec::new(),
-            without: Vec::new(),
-        }
-    }
-    fn file(mut self, name: &'static str, contents: impl Into<Vec<u8>>) -> Case {
-        self.files.push((name, contents.into()));
-        self
-    }
-    fn dir(mut self, name: &'static str) -> Case {
-        self.dirs.push(name);
-        self
-    }
-    fn once(mut self, fragment: &str) -> Case {
-        self.once.push(fragment.to_string());
-        self
-    }
-    fn without(mut self, fragment: &str) -> Case {
-        self.without.push(fragment.to_string());
-        self
-    }
-}
-
-/// What is wrong with how `oprc` handled `case`; empty when all is well.
-fn check(case: &Case) -> Vec<String> {
-    let tmp = tempfile::tempdir().expect("a temporary folder");
-    for (name, contents) in &case.files {
-        std::fs::write(tmp.path().join(name), contents).expect("fixture written");
-    }
-    for name in &case.dirs {
-        std::fs::create_dir_all(tmp.path().join(name)).expect("fixture folder made");
-    }
-    let out = match run_oprc(tmp.path(), &case.args) {
-        Ok(out) => out,
-        Err(e) => return vec![e],
-    };
-    let mut problems = Vec::new();
-    match out.code {
-        Some(0) => problems.push("exit code 0 for bad input".to_string()),
-        Some(c) if c != case.code => {
-            problems.push(format!("exit code {c}, expected {}", case.code))
-        }
-        Some(_) => {}
-        None => problems.push("killed by a signal".to_string()),
-    }
-    let line = out.stderr.strip_suffix('\n').unwrap_or(&out.stderr);
-    if line.trim().is_empty() {
-        problems.push("stderr is empty".to_string());
-    } else if line.contains('\n') {
-        problems.push(format!(
-            "stderr has {} lines, expected one",
-            line.lines().count()
-        ));
-    }
-    for bad in ["panicked", "RUST_BACKTRACE", "internal error"] {
-        if out.stderr.contains(bad) {
-            problems.push(format!("stderr mentions {bad:?}"));
-        }
-    }
-    if !out.stdout.is_empty() {
-        problems.push("stdout is not empty".to_string());
-    }
-    for fragment in &case.fragments {
-        if !out.stderr.contains(fragment.as_str()) {
-            problems.push(format!("stderr does not contain {fragment:?}"));
-        }
-    }
-    for fragment in &case.once {
-        let n = out.stderr.matches(fragment.as_str()).count();
-        if n != 1 {
-            problems.push(format!(
-                "stderr contains {fragment:?} {n} times, expected once"
-            ));
-        }
-    }
-    for fragment in &case.without {
-        if out.stderr.contains(fragment.as_str()) {
-            problems.push(format!("stderr contains {fragment:?}"));
-        }
-    }
-    if problems.is_empty() {
-        return problems;
-    }
-    vec![format!(
-        "{}: oprc {}\n    {}\n    {}",
-        case.name,
-        shell_words(&case.args),
-        problems.join("; "),
-        out.describe()
-    )]
-}
-
-fn shell_words(args: &[String]) -> String {
-    args.iter()
-        .map(|a| {
-            if a.is_empty() || a.contains(|c: char| c.is_whitespace() || c == '"') {
-                format!("{a:?}")
-            } else {
-                a.clone()
-            }
-        })
-        .collect::<Vec<_>>()
-        .join(" ")
-}
-
-fn check_all(table: &str, cases: &[Case]) {
-    let mut names = std::collections::HashSet::new();
-    for case in cases {
-        assert!(names.insert(case.name), "case name {} twice", case.name);
-    }
-    let failures: Vec<String> = cases.iter().flat_map(check).collect();
-    assert!(
-        failures.is_empty(),
-        "{} of {} {table} cases fail:\n{}",
-        failures.len(),
-        cases.len(),
-        failures.join("\n")
-    );
-}
+use crate::cases::{Case, ERROR, FOUR, HSFP, USAGE, args, check_all, run_oprc, shell_words};
 
 #[test]
 fn bad_env_files() {
@@ -487,14 +314,14 @@ fn bad_run_flags() {
         case(
             "failure of an unknown drone",
             &["--fail", "5@10", "--drones", "2"],
-            ERROR,
+            USAGE,
             &["drone 5", "1 to 2"],
         )
         .without("environment file"),
         case(
             "start out of bounds",
             &["--start", "9,9"],
-            ERROR,
+            USAGE,
             &["(9, 9)", "out of bounds"],
         ),
         case(
@@ -506,32 +333,32 @@ fn bad_run_flags() {
         case(
             "unknown policy",
             &["--policy", "nosuch"],
-            ERROR,
+            USAGE,
             &["nosuch", "random"],
         ),
         case(
             "unknown parameter",
             &["--param", "foo=1"],
-            ERROR,
+            USAGE,
             &["random", "foo"],
         ),
         case(
             "seed parameter not a number",
             &["--param", "seed=abc"],
-            ERROR,
+            USAGE,
             &["seed", "abc"],
         ),
         case(
             "script with an unknown action",
             &["--script", "1:Jump"],
-            ERROR,
+            USAGE,
             &["Jump"],
         )
         .once("unknown action 'Jump'"),
         case(
             "script for a drone that does not exist",
             &["--script", "3:E"],
-            ERROR,
+            USAGE,
             &["drone 3"],
         )
         .once("there is no drone 3"),
@@ -544,7 +371,7 @@ fn bad_run_flags() {
         case(
             "script with another policy",
             &["--policy", "random", "--script", "E"],
-            ERROR,
+            USAGE,
             &["--script", "random"],
         ),
         case(
