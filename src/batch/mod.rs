@@ -24,7 +24,7 @@ use crate::policy::{PersistentPolicy, Policy, PolicyContext, PolicyError, Policy
 use crate::world::{Environment, Outcome, Scenario, ScenarioConfig, Time, WorldState};
 
 pub use guard::{catch, install_quiet_hook};
-pub use plan::{ScenarioKey, Shard, done};
+pub use plan::{Done, Matcher, Plan, Seeds, Shard};
 
 /// Default for [`Settings::stall_limit`].
 pub const DEFAULT_STALL_LIMIT: Time = 20_000;

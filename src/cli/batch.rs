@@ -6,8 +6,6 @@
 //! skips the scenarios the output already holds; `oprc summarize` and `sort` do not care
 //! about the order.
 
-use std::collections::HashSet;
-use std::fs::File;
 use std::path::{Component, Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
@@ -18,13 +16,17 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
+use super::flags::bad_flag;
 use super::run::{parse_param_arg, parse_probability};
-use crate::batch::{self, BatchEnv, DEFAULT_STALL_LIMIT, Evaluation, ScenarioKey, Settings, Shard};
+use crate::batch::{
+    self, BatchEnv, DEFAULT_STALL_LIMIT, Done, Evaluation, Matcher, Plan, Seeds, Settings, Shard,
+};
 use crate::formats::atomic::write_atomically;
 use crate::formats::result_line::{self, ResultLine};
+use crate::formats::results_file::ResultsFile;
 use crate::formats::{env_file, replay};
 use crate::policy::PolicySpec;
-use crate::world::{DEFAULT_TIME_LIMIT, Time};
+use crate::world::{DEFAULT_TIME_LIMIT, MAX_TIME_LIMIT, Time};
 
 #[derive(Args, Debug)]
 pub struct BatchArgs {
@@ -36,7 +38,8 @@ pub struct BatchArgs {
     policy: String,
     /// Seconds an external policy (`cmd:PROGRAM ARGS…`) has to answer one decision
     /// (default 5).
-    #[arg(long, value_name = "SECONDS")]
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true,
+          value_parser = super::flags::parse_seconds)]
     policy_timeout: Option<f64>,
     /// A policy parameter; the value is JSON when it parses as JSON, else a string.
     #[arg(long = "param", value_name = "KEY=VALUE", value_parser = parse_param_arg)]
@@ -47,14 +50,16 @@ pub struct BatchArgs {
     /// A seed (repeatable: every environment runs once per seed). Default 0.
     #[arg(long = "seed", value_name = "S")]
     seed: Vec<u64>,
-    /// A range of seeds, A..B meaning A to B - 1 (e.g. 0..8); combines with --seed.
+    /// A range of seeds, A..B meaning A to B - 1 (e.g. 0..8; any range of u64 seeds: they
+    /// are drawn as they are due, never listed); combines with --seed.
     #[arg(long, value_name = "A..B", value_parser = parse_seed_range)]
     seeds: Option<std::ops::Range<u64>>,
     /// Probability per time step that one drone fails (never the last one).
     #[arg(long, default_value_t = 0.0, value_name = "P", value_parser = parse_probability)]
     dropout: f64,
     /// Stop an incomplete scenario at this time.
-    #[arg(long, default_value_t = DEFAULT_TIME_LIMIT, value_name = "T")]
+    #[arg(long, default_value_t = DEFAULT_TIME_LIMIT, value_name = "T",
+          value_parser = clap::value_parser!(u64).range(1..=MAX_TIME_LIMIT))]
     time_limit: Time,
     /// Stop a scenario as failed when no new cell is covered for this many time steps
     /// (0: never).
@@ -79,7 +84,8 @@ pub struct BatchArgs {
     /// Draw the learning curve as SVG; with --persistent.
     #[arg(long, value_name = "FILE.svg", requires = "persistent")]
     curve_plot: Option<PathBuf>,
-    /// Append the result lines to this file (JSON Lines) instead of printing them.
+    /// Append the result lines to this file (JSON Lines) instead of printing them. The batch
+    /// holds a lock on it: a second batch on the same file is refused.
     #[arg(long, value_name = "FILE.jsonl")]
     out: Option<PathBuf>,
     /// Write one replay per scenario into this folder (named after the environment's path,
@@ -103,12 +109,17 @@ fn parse_seed_range(text: &str) -> Result<std::ops::Range<u64>, String> {
     text.split_once("..")
         .and_then(|(a, b)| Some(a.trim().parse().ok()?..b.trim().parse().ok()?))
         .filter(|r| r.start < r.end)
-        .ok_or_else(|| "expected A..B with A < B, e.g. 0..8 (seeds 0 to 7)".to_string())
+        .ok_or_else(|| {
+            format!(
+                "expected A..B with A < B <= {}, e.g. 0..8 (seeds 0 to 7)",
+                u64::MAX
+            )
+        })
 }
 
 /// Where result lines go: one writer, one whole line at a time.
 enum Sink {
-    File(File),
+    File(ResultsFile),
     Stdout,
 }
 
@@ -158,9 +169,7 @@ impl Progress {
         }
         let mut sink = self.sink.lock().unwrap_or_else(|p| p.into_inner());
         match &mut *sink {
-            Sink::File(file) => {
-                result_line::append(file, line).context("cannot append a result line")?
-            }
+            Sink::File(file) => file.append(line).context("cannot append a result line")?,
             Sink::Stdout => result_line::append(&mut std::io::stdout().lock(), line)?,
         }
         self.written.fetch_add(1, Ordering::Relaxed);
@@ -236,17 +245,17 @@ fn load(path: &Path) -> BatchEnv {
 
 pub fn run(args: BatchArgs) -> anyhow::Result<i32> {
     let paths = env_file::find(&args.paths)?;
-    let mut seeds: Vec<u64> = args.seed.clone();
-    seeds.extend(args.seeds.clone().unwrap_or(0..0));
-    if seeds.is_empty() {
-        seeds.push(0);
-    }
-    let mut seen = HashSet::new();
-    seeds.retain(|s| seen.insert(*s));
+    let names: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
+    let seeds = Seeds::new(&args.seed, args.seeds.clone())
+        .map_err(|e| bad_flag(format!("--seed and --seeds give {e}")))?;
+    let shard = args.shard.unwrap_or(Shard::ALL);
+    let plan = Plan::new(paths.len(), seeds, shard, args.persistent).map_err(bad_flag)?;
+    let first_seed = plan.seeds().get(0).unwrap_or_default();
 
     let mut spec = PolicySpec::named(&args.policy);
     spec.params.extend(args.params.iter().cloned());
     super::run::external_timeout(&mut spec, args.policy_timeout)?;
+    super::flags::check_policy(&spec)?;
     let settings = Settings {
         policy: spec,
         drones: args.drones,
@@ -255,8 +264,16 @@ pub fn run(args: BatchArgs) -> anyhow::Result<i32> {
         stall_limit: (args.stall_limit > 0).then_some(args.stall_limit),
         record: args.replays.is_some(),
     };
+    if args.save_policy_state.is_some() && plan.seeds().len() > 1 {
+        return Err(bad_flag(format!(
+            "--save-policy-state keeps one learned state: give one seed, not {}",
+            plan.seeds().len()
+        )));
+    }
     // A policy that cannot be built fails every scenario alike: say so once, up front.
-    let mut probe = settings.build_policy(seeds[0])?;
+    let mut probe = settings
+        .build_policy(first_seed)
+        .map_err(super::flags::policy_error)?;
     let initial_state = match &args.policy_state {
         Some(path) => Some(super::run::restore_policy_state(
             path,
@@ -266,46 +283,42 @@ pub fn run(args: BatchArgs) -> anyhow::Result<i32> {
         None => None,
     };
     drop(probe);
-    if args.save_policy_state.is_some() && seeds.len() > 1 {
-        anyhow::bail!(
-            "--save-policy-state keeps one learned state: give one seed, not {}",
-            seeds.len()
-        );
-    }
 
-    let done: HashSet<ScenarioKey> = match (&args.out, args.resume) {
-        (Some(out), true) => batch::done(&result_line::read_finished(out)?),
-        _ => HashSet::new(),
+    let mut results = match &args.out {
+        Some(out) => Some(ResultsFile::open(out)?),
+        None => None,
     };
-    let key = |path: &Path, seed: u64| {
-        ScenarioKey::new(
-            &path.display().to_string(),
-            &settings.policy,
-            settings.drones,
-            seed,
-            settings.dropout,
-        )
-    };
-    let shard = args.shard.unwrap_or(Shard::ALL);
+    // What the output already holds, as positions in this shard's order; lines of other
+    // batches are passed over.
+    let mut done = Done::default();
+    if let (Some(file), true) = (&mut results, args.resume) {
+        let matcher = Matcher::new(&names, &settings);
+        file.for_each_line(|line| {
+            if let Some(p) = matcher
+                .scenario(&line)
+                .and_then(|(env, seed)| plan.position(env, seed))
+            {
+                done.insert(p);
+            }
+        })?;
+    }
 
     if let Some(dir) = &args.replays {
         std::fs::create_dir_all(dir)
             .with_context(|| format!("cannot create the replay folder {}", dir.display()))?;
     }
-    let sink = match &args.out {
-        Some(out) => Sink::File(
-            result_line::open_for_append(out)
-                .with_context(|| format!("cannot open results file {}", out.display()))?,
-        ),
+    let sink = match results {
+        Some(file) => Sink::File(file),
         None => Sink::Stdout,
     };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.jobs.unwrap_or(0) as usize)
         .build()?;
     batch::install_quiet_hook();
-    let progress = |total: usize| Progress {
+    let skipped = done.len();
+    let progress = Progress {
         sink: Mutex::new(sink),
-        bar: ProgressBar::new(total as u64).with_style(
+        bar: ProgressBar::new(plan.scenarios() - skipped).with_style(
             ProgressStyle::with_template("{bar:40} {pos}/{len} scenarios, {per_sec}, eta {eta}")
                 .unwrap_or_else(|_| ProgressStyle::default_bar()),
         ),
@@ -315,46 +328,40 @@ pub fn run(args: BatchArgs) -> anyhow::Result<i32> {
         written: AtomicUsize::new(0),
         replays: args.replays.clone(),
     };
+    let running = || !progress.stop.load(Ordering::Relaxed);
 
     let clock = Instant::now();
     let curve_rows: Mutex<Vec<(u64, usize, ResultLine)>> = Mutex::new(Vec::new());
     let learned: Mutex<Option<serde_json::Value>> = Mutex::new(None);
-    let (progress, skipped) = if args.persistent {
+    // Units are produced as the workers are ready for them, so memory does not grow with
+    // the number of scenarios.
+    if args.persistent {
         // One sequence per seed; a sequence already complete in the output is skipped, a
         // partial one runs again from its start (the policy must learn again) but writes
         // only the lines that are missing.
-        let units: Vec<u64> = seeds
-            .iter()
-            .enumerate()
-            .filter(|(k, _)| shard.holds(*k))
-            .map(|(_, &s)| s)
-            .collect();
-        let (todo, complete): (Vec<u64>, Vec<u64>) = units
-            .into_iter()
-            .partition(|&s| !paths.iter().all(|p| done.contains(&key(p, s))));
-        let missing: usize = todo
-            .iter()
-            .map(|&s| paths.iter().filter(|p| !done.contains(&key(p, s))).count())
-            .sum();
-        let progress = progress(missing);
         let envs: Vec<BatchEnv> = paths.iter().map(|p| load(p)).collect();
+        let todo = (0..plan.units())
+            .take_while(|_| running())
+            .filter(|&m| !done.contains_all(plan.sequence_positions(m)));
         pool.install(|| {
-            todo.par_iter().for_each(|&seed| {
+            todo.par_bridge().for_each(|m| {
+                let seed = plan.sequence(m);
                 let initial = initial_state.as_ref().and_then(|state| {
                     let mut policy = settings.build_policy(seed).ok()?;
                     policy.restore(state).ok()?;
                     Some(policy)
                 });
+                let first = plan.sequence_positions(m).start;
                 let mut index = 0;
                 let last =
                     batch::evaluate_sequence(&envs, seed, &settings, initial, |evaluation| {
+                        let held = done.contains(first + index as u64);
                         index += 1;
                         curve_rows.lock().unwrap_or_else(|p| p.into_inner()).push((
                             seed,
                             index,
                             evaluation.line.clone(),
                         ));
-                        let held = done.contains(&ScenarioKey::of(&evaluation.line));
                         if !held {
                             progress.record(evaluation);
                         }
@@ -364,34 +371,19 @@ pub fn run(args: BatchArgs) -> anyhow::Result<i32> {
                 }
             })
         });
-        (
-            progress,
-            complete.len() * paths.len() + (todo.len() * paths.len() - missing),
-        )
     } else {
-        let scenarios: Vec<(&PathBuf, u64)> = paths
-            .iter()
-            .flat_map(|p| seeds.iter().map(move |&s| (p, s)))
-            .enumerate()
-            .filter(|(k, _)| shard.holds(*k))
-            .map(|(_, scenario)| scenario)
-            .collect();
-        let in_shard = scenarios.len();
-        let todo: Vec<(&PathBuf, u64)> = scenarios
-            .into_iter()
-            .filter(|(p, s)| !done.contains(&key(p, *s)))
-            .collect();
-        let progress = progress(todo.len());
+        let todo = (0..plan.units())
+            .take_while(|_| running())
+            .filter(|&m| !done.contains(m));
         pool.install(|| {
-            todo.par_iter().for_each(|(path, seed)| {
-                if !progress.stop.load(Ordering::Relaxed) {
-                    progress.record(batch::evaluate(&load(path), *seed, &settings));
+            todo.par_bridge().for_each(|m| {
+                if running() {
+                    let (env, seed) = plan.scenario(m);
+                    progress.record(batch::evaluate(&load(&paths[env]), seed, &settings));
                 }
             })
         });
-        let skipped = in_shard - todo.len();
-        (progress, skipped)
-    };
+    }
     progress.bar.finish_and_clear();
     if let Some(e) = progress
         .error
@@ -427,7 +419,7 @@ pub fn run(args: BatchArgs) -> anyhow::Result<i32> {
         if let Some(out) = &args.out {
             summary.push_str(&format!(", results in {}", out.display()));
         }
-        eprintln!("{summary}");
+        super::say(&summary);
     }
     Ok(0)
 }

@@ -9,6 +9,7 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
+use super::flags::bad_flag;
 use crate::formats::atomic::write_atomically;
 use crate::formats::replay;
 use crate::render::{
@@ -98,13 +99,16 @@ pub fn run(args: ExportArgs) -> anyhow::Result<i32> {
     let end = timeline.end();
     let to = args.to.unwrap_or(end);
     if to > end {
-        bail!(
+        return Err(bad_flag(format!(
             "--to {to} is after the replay's end at t = {end}; leave --to out to export up to \
              the end"
-        );
+        )));
     }
     if args.from > to {
-        bail!("--from {} is after --to {to}; nothing to export", args.from);
+        return Err(bad_flag(format!(
+            "--from {} is after --to {to}; nothing to export",
+            args.from
+        )));
     }
     let every = match (args.every, args.speed) {
         (Some(n), _) => n,
@@ -112,6 +116,9 @@ pub fn run(args: ExportArgs) -> anyhow::Result<i32> {
         (None, None) => 1,
     };
     let times = frame_times(args.from, to, every);
+    if args.renderer == Renderer::Gl {
+        check_gl(&args)?;
+    }
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create folder {}", args.out.display()))?;
     let digits = end.to_string().len().max(6);
@@ -136,20 +143,26 @@ pub fn run(args: ExportArgs) -> anyhow::Result<i32> {
     for batch in times.chunks(BATCH) {
         let frames = timeline.frames_at(batch);
         let want_gif = gif.is_some();
-        let drawn: Vec<anyhow::Result<Option<gif::Frame<'static>>>> = frames
+        // Drawn and encoded in parallel, written in time order: the first frame that cannot be
+        // written (a full disk) ends the export, so the frames on disk never skip a step.
+        let drawn: Vec<(Time, Vec<u8>, Option<gif::Frame<'static>>)> = frames
             .par_iter()
             .map_init(CpuRenderer::new, |renderer, frame| {
-                let scene = Scene::of(frame, &layout, &options);
-                let image = renderer.render(&scene);
-                let path = args.out.join(frame_name(frame.time, digits));
-                write_atomically(&path, &encode_png(&image))
-                    .with_context(|| format!("cannot write frame {}", path.display()))?;
-                progress.inc(1);
-                Ok(want_gif.then(|| gif_frame(image, args.fps)))
+                let image = renderer.render(&Scene::of(frame, &layout, &options));
+                let png = encode_png(&image);
+                (
+                    frame.time,
+                    png,
+                    want_gif.then(|| gif_frame(image, args.fps)),
+                )
             })
             .collect();
-        for result in drawn {
-            if let (Some(frame), Some(gif)) = (result?, gif.as_mut()) {
+        for (t, png, frame) in drawn {
+            let path = args.out.join(frame_name(t, digits));
+            write_atomically(&path, &png)
+                .with_context(|| format!("cannot write frame {}", path.display()))?;
+            progress.inc(1);
+            if let (Some(frame), Some(gif)) = (frame, gif.as_mut()) {
                 gif.write(&frame)?;
             }
         }
@@ -172,6 +185,21 @@ pub fn run(args: ExportArgs) -> anyhow::Result<i32> {
     Ok(0)
 }
 
+/// Whether `--renderer gl` can draw: before any file is written.
+fn check_gl(args: &ExportArgs) -> anyhow::Result<()> {
+    if args.gif.is_some() {
+        return Err(bad_flag(
+            "--gif needs the CPU renderer; leave out --renderer gl",
+        ));
+    }
+    if !cfg!(feature = "viewer") {
+        return Err(bad_flag(
+            "--renderer gl: this oprc was built without the viewer (cargo feature `viewer`); use --renderer cpu",
+        ));
+    }
+    super::view::check_window()
+}
+
 /// `--renderer gl`: the same frames drawn by macroquad into a render target and read back.
 fn run_gl(
     args: &ExportArgs,
@@ -182,15 +210,12 @@ fn run_gl(
     every: Time,
     options: SceneOptions,
 ) -> anyhow::Result<i32> {
-    if args.gif.is_some() {
-        bail!("--gif needs the CPU renderer; leave out --renderer gl");
-    }
     #[cfg(not(feature = "viewer"))]
     {
-        let _ = (timeline, times, digits, layout, every, options);
-        bail!(
-            "this oprc was built without the viewer (cargo feature `viewer`), so --renderer gl is not available; use --renderer cpu"
-        )
+        let _ = (args, timeline, times, digits, layout, every, options);
+        Err(bad_flag(
+            "--renderer gl needs the viewer (cargo feature `viewer`)",
+        ))
     }
     #[cfg(feature = "viewer")]
     {

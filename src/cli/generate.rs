@@ -33,7 +33,9 @@ pub struct GenerateArgs {
     /// Worker threads (default: one per core).
     #[arg(long, short, value_parser = clap::value_parser!(u64).range(1..=1024))]
     jobs: Option<u64>,
-    /// Write into a folder that already holds files.
+    /// Write into a folder that already holds files; an earlier dataset's maps there
+    /// (map-N.env) that this one does not have are removed, so the folder holds what
+    /// manifest.json lists (other files are left alone).
     #[arg(long)]
     force: bool,
     /// Instead of generating, print statistics of these dataset folders (read recursively).
@@ -68,7 +70,9 @@ pub fn run(args: GenerateArgs) -> anyhow::Result<i32> {
         return stats(&args.stats);
     }
     let (Some(spec_path), Some(count), Some(out)) = (&args.spec, args.count, &args.out) else {
-        bail!("--spec, --count and --out are all needed to generate");
+        return Err(super::flags::bad_flag(
+            "--spec, --count and --out are all needed to generate",
+        ));
     };
     let text = std::fs::read_to_string(spec_path)
         .with_context(|| format!("cannot read spec {}", spec_path.display()))?;
@@ -110,23 +114,27 @@ pub fn run(args: GenerateArgs) -> anyhow::Result<i32> {
             .collect()
     });
     bar.finish_and_clear();
+    let entries = entries?;
+    if args.force {
+        remove_stale_maps(out, &entries)?;
+    }
     let manifest = Manifest {
         format: "oprc-dataset",
         version: 1,
         spec: &generator,
         seed: args.seed,
         count,
-        maps: entries?,
+        maps: entries,
     };
     let mut json = serde_json::to_string_pretty(&manifest)?;
     json.push('\n');
     write_atomically(&out.join("manifest.json"), json.as_bytes())
         .with_context(|| format!("cannot write {}", out.join("manifest.json").display()))?;
-    eprintln!(
+    super::say(&format!(
         "wrote {count} environments and manifest.json to {} in {:.2} s",
         out.display(),
         clock.elapsed().as_secs_f64()
-    );
+    ));
     Ok(0)
 }
 
@@ -149,6 +157,30 @@ fn prepare_folder(out: &Path, force: bool) -> anyhow::Result<()> {
         }
     }
     std::fs::create_dir_all(out).with_context(|| format!("cannot create folder {}", out.display()))
+}
+
+/// Removes the maps of an earlier dataset in `out` (files named `map-<digits>.env`) that
+/// this one does not have, so the folder holds what the manifest lists and no more. Other
+/// files are left alone.
+fn remove_stale_maps(out: &Path, kept: &[ManifestEntry]) -> anyhow::Result<()> {
+    let kept: std::collections::HashSet<&str> = kept.iter().map(|e| e.file.as_str()).collect();
+    let entries =
+        std::fs::read_dir(out).with_context(|| format!("cannot read folder {}", out.display()))?;
+    for entry in entries {
+        let entry = entry.with_context(|| format!("cannot read folder {}", out.display()))?;
+        let name = entry.file_name();
+        let Some(name) = name.to_str() else { continue };
+        let numbered = name
+            .strip_prefix("map-")
+            .and_then(|n| n.strip_suffix(".env"))
+            .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()));
+        if numbered && !kept.contains(name) && entry.path().is_file() {
+            std::fs::remove_file(entry.path()).with_context(|| {
+                format!("cannot remove the earlier map {}", entry.path().display())
+            })?;
+        }
+    }
+    Ok(())
 }
 
 /// Every `.env` file under `dir`, sorted.

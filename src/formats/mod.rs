@@ -6,3 +6,4 @@ pub mod atomic;
 pub mod env_file;
 pub mod replay;
 pub mod result_line;
+pub mod results_file;

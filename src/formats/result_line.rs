@@ -1,9 +1,8 @@
 //! One scenario's result, shaped like a batch result line (SPEC section 8), and the JSON Lines
-//! files that hold them: read back (for `--resume` and `summarize`) and appended to, one whole
-//! line at a time.
+//! files that hold them, read back (for `summarize`) and written one whole line at a time.
+//! A batch's own results file, locked while it writes, is `results_file`.
 
-use std::fs::{File, OpenOptions};
-use std::io::{Read, Seek, SeekFrom, Write};
+use std::io::Write;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
@@ -94,73 +93,6 @@ pub fn read(path: &Path) -> Result<Vec<ResultLine>, ResultsError> {
         line,
         message,
     })
-}
-
-/// Reads the result lines of a batch output that may have been interrupted: a last line
-/// without its newline that does not parse is the remains of an interrupted write and is
-/// ignored; any other bad line is an error. A missing file holds nothing.
-pub fn read_finished(path: &Path) -> Result<Vec<ResultLine>, ResultsError> {
-    let text = match std::fs::read_to_string(path) {
-        Ok(text) => text,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
-        Err(e) => {
-            return Err(ResultsError::Io {
-                path: path.display().to_string(),
-                message: e.to_string(),
-            });
-        }
-    };
-    let whole = match text.rfind('\n') {
-        Some(i)
-            if !text.ends_with('\n')
-                && serde_json::from_str::<ResultLine>(&text[i + 1..]).is_err() =>
-        {
-            &text[..=i]
-        }
-        None if serde_json::from_str::<ResultLine>(&text).is_err() => "",
-        _ => &text[..],
-    };
-    parse_lines(whole).map_err(|(line, message)| ResultsError::BadLine {
-        path: path.display().to_string(),
-        line,
-        message,
-    })
-}
-
-/// Opens a results file for appending whole lines. A last line cut off by an interrupted
-/// write is removed first (a complete last line that only lacks its newline gets one), so
-/// the next line starts on a line of its own.
-pub fn open_for_append(path: &Path) -> std::io::Result<File> {
-    let mut file = OpenOptions::new()
-        .read(true)
-        .append(true)
-        .create(true)
-        .open(path)?;
-    let len = file.metadata()?.len();
-    if len == 0 {
-        return Ok(file);
-    }
-    // Look back from the end for the last newline; lines are short, so read the tail.
-    let tail_len = len.min(1 << 20);
-    file.seek(SeekFrom::Start(len - tail_len))?;
-    let mut tail = Vec::with_capacity(tail_len as usize);
-    file.read_to_end(&mut tail)?;
-    if tail.last() == Some(&b'\n') {
-        return Ok(file);
-    }
-    let cut = tail.iter().rposition(|&b| b == b'\n').map(|i| i + 1);
-    let last = &tail[cut.unwrap_or(0)..];
-    if serde_json::from_slice::<ResultLine>(last).is_ok() {
-        file.write_all(b"\n")?;
-    } else {
-        match cut {
-            Some(i) => file.set_len(len - tail_len + i as u64)?,
-            None if tail_len == len => file.set_len(0)?,
-            // A partial line longer than the tail: not ours to cut.
-            None => file.write_all(b"\n")?,
-        }
-    }
-    Ok(file)
 }
 
 /// Appends one result as one whole line and flushes it, so a reader (or an interrupted
