@@ -93,7 +93,7 @@ pub struct BatchArgs {
     #[arg(long, value_name = "DIR")]
     replays: Option<PathBuf>,
     /// Scenarios run at once (default: one per core).
-    #[arg(long, short, value_name = "J", value_parser = clap::value_parser!(u32).range(1..))]
+    #[arg(long, short, value_name = "J", value_parser = clap::value_parser!(u32).range(1..=1024))]
     jobs: Option<u32>,
     /// Run only shard I of N (I from 1): the scenarios numbered I-1, I-1+N, … of the sorted
     /// list (in persistent mode: the seeds), e.g. --shard $SLURM_ARRAY_TASK_ID/8.

@@ -2,13 +2,13 @@
 
 use std::path::PathBuf;
 
-use anyhow::{Context, bail};
+use anyhow::bail;
 use clap::Args;
 use serde_json::json;
 
 use crate::bound::{MAX_EXACT_CELLS, exact_optimum, lower_bound};
 use crate::formats::env_file;
-use crate::world::Position;
+use crate::world::{EnvError, Position};
 
 #[derive(Args, Debug)]
 pub struct BoundArgs {
@@ -18,7 +18,7 @@ pub struct BoundArgs {
     #[arg(long, short, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100_000))]
     drones: u32,
     /// Start position instead of the default (the lowest x, then lowest y, in bounds).
-    #[arg(long, value_name = "X,Y", value_parser = super::run::parse_position)]
+    #[arg(long, value_name = "X,Y", allow_hyphen_values = true, value_parser = super::run::parse_position)]
     start: Option<Position>,
     /// Also compute the exact optimum for one drone that knows the map, and its actions
     /// (maps of at most 24 cells).
@@ -34,15 +34,20 @@ pub fn run(args: BoundArgs) -> anyhow::Result<i32> {
     let start = args
         .start
         .unwrap_or_else(|| env.footprint().default_start());
-    env.validate(start)
-        .with_context(|| format!("environment file {}", args.env.display()))?;
+    env.validate(start).map_err(|e| match (&e, args.start) {
+        (EnvError::StartOutOfBounds(_), Some((x, y))) => super::flags::bad_flag(format!(
+            "--start {x},{y}: {e} in environment file {}",
+            args.env.display()
+        )),
+        _ => anyhow::Error::from(e).context(format!("environment file {}", args.env.display())),
+    })?;
     let cells = env.footprint().len();
     let exact = if args.exact {
         if args.drones != 1 {
-            bail!(
+            return Err(super::flags::bad_flag(format!(
                 "--exact is for one drone; drop --drones {} or use --drones 1",
                 args.drones
-            );
+            )));
         }
         if cells > MAX_EXACT_CELLS {
             bail!("--exact handles maps up to {MAX_EXACT_CELLS} cells; this one has {cells}");

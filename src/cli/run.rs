@@ -55,7 +55,7 @@ pub struct RunArgs {
     #[arg(long = "fail", value_name = "ID@T", value_parser = parse_failure)]
     fail: Vec<Failure>,
     /// Start position instead of the default (the lowest x, then lowest y, in bounds).
-    #[arg(long, value_name = "X,Y", value_parser = parse_position)]
+    #[arg(long, value_name = "X,Y", allow_hyphen_values = true, value_parser = parse_position)]
     start: Option<Position>,
     /// Stop an incomplete scenario at this time.
     #[arg(long, default_value_t = DEFAULT_TIME_LIMIT, value_name = "T",

@@ -27,10 +27,10 @@ pub fn run(args: SummarizeArgs) -> anyhow::Result<i32> {
             .extension()
             .is_none_or(|e| !e.eq_ignore_ascii_case("svg"))
     {
-        bail!(
+        return Err(super::flags::bad_flag(format!(
             "--plot {}: only SVG plots are drawn; name the file .svg (convert it with e.g. rsvg-convert for a PNG)",
             plot.display()
-        );
+        )));
     }
     let mut lines = Vec::new();
     for file in &args.files {

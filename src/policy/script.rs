@@ -31,6 +31,10 @@ pub struct ScriptError {
     pub reason: String,
 }
 
+/// The most actions a script may hold, repeats counted: more could not run within a time
+/// limit anyway, and would take memory without end (`E*18446744073709551615`).
+pub const MAX_ACTIONS: usize = 10_000_000;
+
 /// Issues scripted actions to drones as they become free.
 #[derive(Clone, Debug)]
 pub struct ScriptPolicy {
@@ -48,6 +52,7 @@ impl ScriptPolicy {
     /// ```
     pub fn parse(text: &str, drones: u32) -> Result<ScriptPolicy, ScriptError> {
         let mut script = vec![VecDeque::new(); drones as usize];
+        let mut total = 0usize;
         let tokens = text
             .lines()
             .map(|line| line.split('#').next().unwrap_or(""))
@@ -85,6 +90,12 @@ impl ScriptPolicy {
             let action: Action = name
                 .parse()
                 .map_err(|e: UnknownAction| fail(e.to_string()))?;
+            total = total.saturating_add(count);
+            if total > MAX_ACTIONS {
+                return Err(fail(format!(
+                    "the script holds more than {MAX_ACTIONS} actions"
+                )));
+            }
             script[drone as usize - 1].extend(std::iter::repeat_n(action, count));
         }
         Ok(ScriptPolicy {
@@ -150,5 +161,7 @@ mod tests {
         assert!(ScriptPolicy::parse("x:E", 1).is_err());
         assert!(ScriptPolicy::parse("0:E", 1).is_err());
         assert!(ScriptPolicy::parse("E*many", 1).is_err());
+        let endless = ScriptPolicy::parse("N E*18446744073709551615", 1).unwrap_err();
+        assert_eq!(endless.index, 2);
     }
 }

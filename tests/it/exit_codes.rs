@@ -94,6 +94,26 @@ fn every_bad_flag_value_exits_2_and_names_the_value() {
             &["--fail 9@5"],
         ),
         on_four(
+            "a script without end",
+            &run(&["--script", "1:E*18446744073709551615"]),
+            &["E*18446744073709551615", "more than 10000000 actions"],
+        ),
+        on_four(
+            "a negative start off the map",
+            &run(&["--start", "-5,-5"]),
+            &["--start -5,-5"],
+        ),
+        on_four(
+            "bound: start off the map",
+            &["bound", "4.env", "--start", "5,5"],
+            &["--start 5,5"],
+        ),
+        on_four(
+            "more worker threads than there can be",
+            &batch(&["--jobs", "4294967295"]),
+            &["'4294967295'"],
+        ),
+        on_four(
             "start off the map",
             &run(&["--start", "7,7"]),
             &["--start 7,7", "(7, 7)"],
