@@ -224,20 +224,25 @@ fn run_gl(
         let to = times.last().copied().unwrap_or(0);
         let scene_times = times.clone();
         let out = args.out.clone();
-        crate::viewer::window::render_offscreen(
-            layout.width,
-            layout.height,
-            move |i| {
-                let t = *scene_times.get(i)?;
-                let frame = timeline.frame_at(t);
-                Some(Scene::of(&frame, &layout, &options))
-            },
-            move |i, image| {
-                let path = out.join(frame_name(times[i], digits));
-                write_atomically(&path, &encode_png(&image))
-                    .with_context(|| format!("cannot write frame {}", path.display()))
-            },
-        )?;
+        // The display was probed; should miniquad still panic, the panic is one error line.
+        crate::batch::install_quiet_hook();
+        crate::batch::catch(move || {
+            crate::viewer::window::render_offscreen(
+                layout.width,
+                layout.height,
+                move |i| {
+                    let t = *scene_times.get(i)?;
+                    let frame = timeline.frame_at(t);
+                    Some(Scene::of(&frame, &layout, &options))
+                },
+                move |i, image| {
+                    let path = out.join(frame_name(times[i], digits));
+                    write_atomically(&path, &encode_png(&image))
+                        .with_context(|| format!("cannot write frame {}", path.display()))
+                },
+            )
+        })
+        .map_err(|why| anyhow::anyhow!("the GL renderer failed: {why}"))??;
         super::emit(&format!(
             "wrote {count} frames to {} (t = {from} to {to}, every {every} steps, gl)\n",
             args.out.display()

@@ -92,6 +92,16 @@ pub(super) fn check_window() -> anyhow::Result<()> {
     Ok(())
 }
 
+/// [`check_window`] for the window commands, whose error adds that `oprc export` needs no
+/// display.
+fn check_window_or_export() -> anyhow::Result<()> {
+    check_window().map_err(|e| {
+        anyhow::anyhow!(
+            "{e}; `oprc export REPLAY --out DIR` draws frames as PNG files without a display"
+        )
+    })
+}
+
 /// The policy the flags name, built before the window is asked for so that a bad name or
 /// parameter is reported as such; an external program is only checked then, and started
 /// once the window can open.
@@ -150,13 +160,13 @@ pub fn view(args: ViewArgs) -> anyhow::Result<i32> {
             ..ScenarioConfig::default()
         };
         let pending = Pending::new(&spec, false, &config)?;
-        check_window()?;
+        check_window_or_export()?;
         pending.session(env, &args.file, spec, config)?
     } else {
         let recorded = replay::read(&args.file)?;
         let session = Session::from_replay(&recorded)
             .with_context(|| format!("replay {}", args.file.display()))?;
-        check_window()?;
+        check_window_or_export()?;
         session
     };
     let title = format!("oprc view {}", args.file.display());
@@ -177,7 +187,7 @@ pub fn play(args: PlayArgs) -> anyhow::Result<i32> {
         ..ScenarioConfig::default()
     };
     let pending = Pending::new(&spec, args.manual, &config)?;
-    check_window()?;
+    check_window_or_export()?;
     let session = pending.session(env, &args.env, spec, config)?;
     let mut state = ViewerState::new(session, WIDTH, HEIGHT);
     if args.manual {

@@ -90,7 +90,6 @@ mod x11 {
     }
 
     type OpenDisplay = unsafe extern "C" fn(*const c_char) -> *mut c_void;
-    type CloseDisplay = unsafe extern "C" fn(*mut c_void) -> c_int;
     type InitThreads = unsafe extern "C" fn() -> c_int;
 
     /// Loads what miniquad loads and opens the display `DISPLAY` names.
@@ -111,29 +110,28 @@ mod x11 {
             return Err("cannot load libGL or libEGL".into());
         }
         let x11 = x11.ok_or("cannot load libX11")?;
-        let (Some(init), Some(open), Some(close)) = (
-            x11.symbol(c"XInitThreads"),
-            x11.symbol(c"XOpenDisplay"),
-            x11.symbol(c"XCloseDisplay"),
-        ) else {
+        let (Some(init), Some(open)) = (x11.symbol(c"XInitThreads"), x11.symbol(c"XOpenDisplay"))
+        else {
             return Err("libX11 lacks XOpenDisplay".into());
         };
+        // The connection stays open while oprc runs: closing it could leave an X server
+        // without clients (Xvfb), which then resets and refuses miniquad's connection while
+        // it does. One connection is opened per process, however often this is asked.
+        static OPENED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
         // SAFETY: the symbols are libX11's functions of these C signatures. XInitThreads
         // comes first, as Xlib asks of a threaded program (miniquad calls it again, which is
-        // harmless); the display opened is closed at once.
-        unsafe {
+        // harmless).
+        let opened = *OPENED.get_or_init(|| unsafe {
             let init: InitThreads = std::mem::transmute(init);
             let open: OpenDisplay = std::mem::transmute(open);
-            let close: CloseDisplay = std::mem::transmute(close);
             init();
-            let display = open(std::ptr::null());
-            if display.is_null() {
-                let name = std::env::var("DISPLAY").unwrap_or_default();
-                return Err(format!(
-                    "cannot open the X display {name:?} (no X server answers there)"
-                ));
-            }
-            close(display);
+            !open(std::ptr::null()).is_null()
+        });
+        if !opened {
+            let name = std::env::var("DISPLAY").unwrap_or_default();
+            return Err(format!(
+                "cannot open the X display {name:?} (no X server answers there)"
+            ));
         }
         Ok(())
     }

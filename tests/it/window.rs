@@ -141,14 +141,11 @@ fn with_no_display_the_window_commands_say_so_in_one_line() {
         replay_path.to_str().unwrap(),
     ]);
     assert!(out.status.success());
-    let mut cases = vec![
+    // (`oprc` alone shows the terminal demo instead: `display::`.)
+    let cases = [
         vec!["view", replay_path.to_str().unwrap()],
         vec!["play", "environments/thesis-fig3-1-3x3.env", "--manual"],
     ];
-    // Without the window, `oprc` alone prints the terminal demo instead.
-    if cfg!(feature = "viewer") {
-        cases.push(vec![]);
-    }
     for args in cases {
         let out = Command::new(BIN)
             .args(&args)

@@ -22,6 +22,7 @@ pub const MAX_STDERR_LINES: usize = 20;
 pub const MAX_STDERR_LINE: usize = 300;
 
 /// How long the supervisor may take to end the program and all it started.
+#[cfg(target_os = "linux")]
 const CLEANUP_WAIT: Duration = Duration::from_secs(5);
 
 /// What the reading thread hands over: a line, or why there is none.
