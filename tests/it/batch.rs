@@ -503,31 +503,36 @@ fn summarize_names_the_file_and_line_of_a_bad_line() {
         missing.stderr
     );
     let png = oprc(tmp.path(), &["summarize", "bad.jsonl", "--plot", "p.png"]);
-    assert_eq!(png.code, Some(1));
+    assert_eq!(png.code, Some(2), "a bad flag value");
     assert!(png.stderr.contains("only SVG plots"), "{}", png.stderr);
 }
 
 #[test]
 fn batch_refuses_bad_paths_and_policies_in_one_line() {
     let tmp = maps();
-    for (args, expected) in [
+    // A missing path is a bad file (1); a policy or parameter that does not exist a bad flag
+    // value (2).
+    for (args, code, expected) in [
         (
             &["batch", "nowhere", "--policy", "random"][..],
+            1,
             "cannot read nowhere",
         ),
         (
             &["batch", "m", "--policy", "teleport"][..],
+            2,
             "unknown policy 'teleport'",
         ),
         (
             &[
                 "batch", "m/broken", "m/a", "--policy", "random", "--param", "speed=3",
             ][..],
+            2,
             "has no parameter 'speed'",
         ),
     ] {
         let out = oprc(tmp.path(), args);
-        assert_eq!(out.code, Some(1), "{args:?}: {}", out.stderr);
+        assert_eq!(out.code, Some(code), "{args:?}: {}", out.stderr);
         assert_eq!(out.stderr.lines().count(), 1, "{args:?}: {}", out.stderr);
         assert!(out.stderr.contains(expected), "{args:?}: {}", out.stderr);
         assert!(out.stdout.is_empty());

@@ -424,10 +424,10 @@ fn cli_refuses_bad_input_with_one_line() {
         (&["bound", &big, "--exact"], 1, "--exact handles maps up to"),
         (&["bound", &four, "--drones", "0"], 2, "--drones"),
         (&["bound", &four, "--start", "one,two"], 2, "expected X,Y"),
-        (&["bound", &four, "--start", "7,7"], 1, "out of bounds"),
+        (&["bound", &four, "--start", "7,7"], 2, "out of bounds"),
         (
             &["bound", &four, "--exact", "--drones", "2"],
-            1,
+            2,
             "--exact is for one drone",
         ),
     ];

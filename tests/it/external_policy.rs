@@ -291,7 +291,7 @@ fn a_program_that_cannot_start_is_refused_up_front() {
         "--policy-timeout",
         "1",
     ]);
-    assert!(String::from_utf8_lossy(&out.stderr).contains("--policy-timeout is for external"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--policy-timeout 1 is for external"));
 }
 
 #[test]
