@@ -1,10 +1,12 @@
 //! `oprc batch`: a policy over many environments, one JSON result line per scenario
 //! (SPEC sections 8 and 9).
 //!
-//! Lines are appended, one whole line and a flush at a time, as scenarios end, so they come
-//! in completion order and an interrupted batch keeps every line it finished. `--resume`
-//! skips the scenarios the output already holds; `oprc summarize` and `sort` do not care
-//! about the order.
+//! Lines are appended, one whole line at a time, as scenarios end, so they come in
+//! completion order and an interrupted batch keeps every line it finished; `--out` is locked
+//! by the batch writing it (`formats::results_file`). `--resume` skips the scenarios the
+//! output already holds; `oprc summarize` and `sort` do not care about the order. Scenarios
+//! are made as workers are ready for them (`batch::Plan`), so a batch of any size starts at
+//! once in the same memory.
 
 use std::path::{Component, Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};

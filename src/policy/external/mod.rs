@@ -82,7 +82,8 @@ struct Reply {
 ///
 /// ```
 /// use oprc::policy::external::parse_reply;
-/// let commands = parse_reply("{\"commands\": [[2, \"Hover\"], [999999, \"Ascend\"]]}\n").unwrap();
+/// let line = r#"{"commands": [[2, "Hover"], [999999, {"MoveVertical": "Ascend"}]]}"#;
+/// let commands = parse_reply(&format!("{line}\n")).unwrap();
 /// assert_eq!(commands.len(), 2);
 /// assert!(parse_reply("hello").unwrap_err().starts_with("expected a line"));
 /// ```
