@@ -11,8 +11,8 @@ as if the drones still ended together (the `online` policy's Close tours end wit
 each other); with failures that share is too small, so use it on batches without dropout. Low moves, Ascend and Descend, and what the drones do at Low are kept as they were,
 so this is a what-if for one part of a policy, not a lower bound on coverage time.
 
-    oprc batch MAPS --policy online --drones 3 --replays replays/ --out runs.jsonl
-    python3 examples/python/high_scan_headroom.py replays/ [RATE …]
+    oprc batch environments/oprc_env/nominal --policy online --drones 3 --replays replays/ --out runs.jsonl
+    python3 examples/python/high_scan_headroom.py replays/ 2.8 3.14
 
 Prints, per RATE, the mean coverage time and the mean with that High scan. Standard library only.
 """
@@ -37,7 +37,7 @@ STEPS = {
 
 def high_moves(replay):
     """(drone-steps in High moves, cells they revealed) for one replay, replayed from its
-    commands with the rules of SPEC section 3 (the history holds rejected commands too)."""
+    commands with the rules of docs/rules.md (the history holds rejected commands too)."""
     cells = set()
     for y, line in enumerate(replay["environment"].split("\n")):
         for x, ch in enumerate(line):

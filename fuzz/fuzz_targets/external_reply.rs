@@ -1,10 +1,10 @@
-//! Fuzz target for the external policy protocol's reader (SPEC section 12).
+//! Fuzz target for the external policy protocol's reader (docs/external-policy.md).
 //!
 //! Arbitrary bytes, split into lines (as `&str` when they are UTF-8), go one line at a time
 //! to `external::parse_reply`, which must never panic. The commands of a line that parses go
 //! to the rules (`WorldState::update_state`) on a 3×3 map with three drones, one of them
 //! failed: whatever drones they name and however often, the rules take or reject each one
-//! (SPEC section 3), never panic, and count every command once.
+//! (docs/rules.md, one time step), never panic, and count every command once.
 
 #![no_main]
 

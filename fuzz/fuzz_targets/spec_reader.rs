@@ -1,4 +1,4 @@
-//! Fuzz target for the generator spec reader (SPEC section 7).
+//! Fuzz target for the generator spec reader (docs/generator-spec.md).
 //!
 //! Arbitrary bytes (as `&str` when they are UTF-8) go to `Generator::from_json`, which must
 //! never panic. When a spec parses:

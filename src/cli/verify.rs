@@ -6,7 +6,8 @@ use std::time::Instant;
 use anyhow::Context;
 use clap::Args;
 
-use crate::formats::replay::{self, Programs, RerunError};
+use crate::formats::replay;
+use crate::policy::{Programs, RerunError, rerun};
 
 #[derive(Args, Debug)]
 pub struct VerifyArgs {
@@ -43,7 +44,7 @@ pub fn run(args: VerifyArgs) -> anyhow::Result<i32> {
                 let check = || -> anyhow::Result<Vec<String>> {
                     let mut problems = r.verify()?;
                     if args.rerun {
-                        let again = r.rerun(programs)?;
+                        let again = rerun(&r, programs)?;
                         if again.replay.to_json() != r.to_json() {
                             let mut problem = format!(
                                 "running policy '{}' again with seed {} records a different replay",

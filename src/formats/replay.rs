@@ -1,4 +1,4 @@
-//! Replay files, version 1 (SPEC section 6): a scenario's inputs, every non-empty decision and
+//! Replay files, version 1 (docs/replay.md): a scenario's inputs, every non-empty decision and
 //! every failure, from which the rules re-create every frame without the policy.
 
 use std::fmt::Write as _;
@@ -11,12 +11,9 @@ use thiserror::Error;
 
 use super::atomic::write_atomically;
 use super::env_file::{self, EnvFileError};
-use crate::policy::{
-    Annotation, HistoryPlayback, PolicyContext, PolicyError, PolicySpec, build, external,
-};
 use crate::world::{
-    Environment, Failure, MAX_DRONES, MAX_TIME_LIMIT, MoveHistory, Outcome, Position, Scenario,
-    ScenarioConfig, ScenarioError, Stepping, Time,
+    Annotation, Environment, Failure, HistoryPlayback, MAX_DRONES, MAX_TIME_LIMIT, MoveHistory,
+    Outcome, PolicySpec, Position, Scenario, ScenarioConfig, ScenarioError, Stepping, Time,
 };
 
 pub const FORMAT: &str = "oprc-replay";
@@ -57,7 +54,7 @@ pub struct Replay {
     pub annotations: Vec<AnnotationEntry>,
 }
 
-/// The policy's annotations after its decision at time `t` (a replay extra, SPEC 6).
+/// The policy's annotations after its decision at time `t` (a replay extra, docs/replay.md).
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct AnnotationEntry {
     pub t: Time,
@@ -76,7 +73,7 @@ pub mod annotation_delta {
     use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
     use super::AnnotationEntry;
-    use crate::policy::Annotation;
+    use crate::world::Annotation;
     use crate::world::{Drone, Position, Time};
 
     #[derive(Serialize, Deserialize)]
@@ -237,37 +234,6 @@ pub enum ReplayError {
     Scenario(#[from] ScenarioError),
 }
 
-/// Why a recorded run could not be repeated.
-#[derive(Debug, Error)]
-pub enum RerunError {
-    #[error(transparent)]
-    Replay(#[from] ReplayError),
-    #[error(transparent)]
-    Policy(#[from] PolicyError),
-    #[error(
-        "its policy '{0}' is a program, which re-running would start; pass --allow-cmd if you \
-         trust this replay and that program"
-    )]
-    ProgramNotAllowed(String),
-}
-
-/// A recorded run done again: its replay, and why the policy stopped it, if it did.
-#[derive(Clone, Debug)]
-pub struct Rerun {
-    pub replay: Replay,
-    /// The policy's error ([`crate::world::Outcome::error`]) and the time it stopped at.
-    pub error: Option<(String, Time)>,
-}
-
-/// Whether [`Replay::rerun`] may start the program an external policy (`cmd:…`) names. A
-/// replay is data, often someone else's: the program it names runs only when the user says
-/// so.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Programs {
-    Refuse,
-    Allow,
-}
-
 /// A replay file that could not be read, with its path.
 #[derive(Debug, Error)]
 pub enum ReadError {
@@ -289,7 +255,8 @@ impl Replay {
             format: FORMAT.to_string(),
             version: VERSION,
             environment: env_file::write(env),
-            // The environment text is shifted to minimum 0 (SPEC 1.1), so the start is too.
+            // The environment text is shifted to minimum 0 (docs/env-format.md), so the start
+            // is too.
             start: {
                 let (x, y) = config
                     .start
@@ -328,30 +295,6 @@ impl Replay {
             time_limit: self.time_limit,
             stepping: Stepping::EventDriven,
         }
-    }
-
-    /// Runs the recorded policy again, with the recorded seed and options, and records that
-    /// run: for a deterministic policy it equals this replay. An external policy's program is
-    /// started only with [`Programs::Allow`]. A policy that fails again (a program that
-    /// crashes or hangs) says why in [`Rerun::error`].
-    pub fn rerun(&self, programs: Programs) -> Result<Rerun, RerunError> {
-        if programs == Programs::Refuse && self.policy.name.starts_with(external::PREFIX) {
-            return Err(RerunError::ProgramNotAllowed(self.policy.name.clone()));
-        }
-        let env = self.environment()?;
-        let config = self.config();
-        let ctx = PolicyContext {
-            drones: self.drones,
-            seed: self.seed,
-        };
-        let policy = build(&self.policy, &ctx)?;
-        let (outcome, _) = Scenario::new(Arc::new(env.clone()), policy, &config)
-            .map_err(ReplayError::from)?
-            .run();
-        Ok(Rerun {
-            replay: Replay::record(&env, &config, self.policy.clone(), &outcome),
-            error: outcome.error.clone().map(|e| (e, outcome.time)),
-        })
     }
 
     /// Reads replay JSON, refusing another format, a newer version and inconsistent fields.

@@ -1,6 +1,6 @@
-//! One scenario's result, shaped like a batch result line (SPEC section 8), and the JSON Lines
-//! files that hold them, read back (for `summarize`) and written one whole line at a time.
-//! A batch's own results file, locked while it writes, is `results_file`.
+//! One scenario's result, shaped like a batch result line (docs/result-line.md), and the
+//! JSON Lines files that hold them, read back (for `summarize`) and written one whole line
+//! at a time. A batch's own results file, locked while it writes, is `results_file`.
 
 use std::io::Write;
 use std::path::Path;
@@ -8,7 +8,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::policy::PolicyParams;
+use crate::world::PolicyParams;
 use crate::world::Time;
 
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]

@@ -1,4 +1,4 @@
-//! A batch's results file (JSON Lines, SPEC section 8) while a batch writes it: one writer at
+//! A batch's results file (JSON Lines, docs/result-line.md) while a batch writes it: one writer at
 //! a time, every line in it whole.
 //!
 //! - The writer holds an exclusive advisory lock (`flock`) on the file from opening to exit;

@@ -1,4 +1,4 @@
-//! A drawing of one frame as a plain list of commands (SPEC section 11, thesis section
+//! A drawing of one frame as a plain list of commands (after thesis section
 //! 2.1.6): the true environment on the left, the knowledge map with the drones on the right,
 //! North up, a timer and the coverage in the lower left. Both renderers (the CPU one in
 //! [`super::cpu`] and the window) draw the same [`Scene`].
@@ -6,7 +6,7 @@
 //! Pixel coordinates: x grows right, y grows down, (0, 0) is the top-left corner of the
 //! image. Map y grows North, so it is flipped here and nowhere else.
 
-use crate::policy::Annotation;
+use crate::world::Annotation;
 use crate::world::{DetailReq, Drone, Grid, Patch, PatchInfo, Position};
 
 use super::frame::{DroneFrame, Frame};

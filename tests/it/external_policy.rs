@@ -1,4 +1,4 @@
-//! External policies (SPEC section 12) through `oprc run` and `oprc batch`: the example
+//! External policies (docs/external-policy.md) through `oprc run` and `oprc batch`: the example
 //! Python policy's exact coverage times, and programs that break in every way we could think
 //! of, each ending its scenario with the right error and nothing left running.
 
@@ -213,7 +213,7 @@ fn a_program_that_prints_a_huge_line_ends_the_scenario() {
     );
 }
 
-/// SPEC section 3 holds for programs too: a command for a drone that does not exist, has
+/// The rules (docs/rules.md) hold for programs too: a command for a drone that does not exist, has
 /// failed or is busy is rejected and counted, never an error; `oprc verify` counts the
 /// replay's commands the same way.
 #[test]

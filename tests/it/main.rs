@@ -10,6 +10,7 @@ mod cases;
 mod common;
 mod datasets;
 mod display;
+mod docs;
 mod exit_codes;
 mod export;
 mod external_policy;

@@ -1,5 +1,5 @@
-//! External policies (SPEC section 12): a program in any language that reads one JSON line
-//! per decision on its stdin and answers one JSON line of commands on its stdout.
+//! External policies (docs/external-policy.md): a program in any language that reads one
+//! JSON line per decision on its stdin and answers one JSON line of commands on its stdout.
 //!
 //! `--policy "cmd:PROGRAM ARGS…"` names one; PROGRAM and ARGS are split with shell-words rules
 //! (quotes, backslashes), without a shell. One process runs per scenario: it starts when the
@@ -17,7 +17,7 @@
 //! policy answers no commands and [`super::Policy::error`] says why; the engine then stops
 //! the scenario with that error. Commands the rules do not take (for a drone that does not
 //! exist, has failed or is busy, a second command for one drone, a move out of bounds) are
-//! passed on like any policy's: the engine rejects and counts them (SPEC section 3).
+//! passed on like any policy's: the engine rejects and counts them (docs/rules.md, one time step).
 //!
 //! Reading and writing happen on helper threads so that a program that neither reads nor
 //! writes cannot block the simulator past the timeout. The program's stderr is passed on,

@@ -4,8 +4,7 @@
 //!
 //! The territories are contiguous pieces of one walk chained greedily across gaps, so a
 //! piece can end in a few short segments the chain left behind, beside another drone's
-//! piece: on `testMixed53` with 3 drones, drone 2 flew 38 moves across rows already seen to
-//! five rows beside the end of drone 1's piece, and 24 moves back to its Close tour. The
+//! piece, and its drone flies across rows already seen to reach them and back again. The
 //! drones re-order their own rows before each jump ([`super::order`]), which cannot help when
 //! the rows are nearer someone else's walk than anything of their own. The rows go, in their
 //! order or reversed, to the place in another live drone's walk (after the row it is on,
@@ -14,32 +13,22 @@
 //! pass the team's latest by more than [`SLACK`]: the team tours even out the ends later
 //! ([`super::team_tours`]).
 //!
-//! A drone that has taken work from another ([`super::rebalance`]) hands nothing over: the
+//! A drone that has taken work from another ([`super::work`]) hands nothing over: the
 //! rows it took are far by nature, and it would give them back.
 //!
-//! Measured on the 99 valid nominal maps (mean coverage time): 3 drones 3568.1 -> 3563.5,
-//! 8 drones 1586.9 -> 1582.6; with dropout 0.0005 (seeds 0..8) 6333.1 -> 6329.3 and
-//! 1759.1 -> 1756.0; 1 drone unchanged. Variants (3 drones, 8 in brackets): handing over
-//! the run at the front of the rows before any far jump, with no balance check, 3603.5;
-//! before the thieves were left out (they gave stolen rows back and forth), any number of
-//! runs at the front, 3569.4; after, the best number of runs at the front (up to all),
-//! 3563.5, as for all rows only. All rows only: a gain over 0, 60 or 200 steps instead of
-//! 100, 3568.9, 3574.3 (slack 1000) and 3564.7 (1596.1 with slack 1000); slack 0 or 1000
-//! instead of 300, 3566.8 (1585.9) and 3561.7 (1602.0); no balance check, 3566.2.
-//!
 //! With the territories' short end segments already moved into the piece beside them
-//! ([`super::territory`]'s `hand_ends`), the hand-over still pays: 3 drones 3550.7 ->
-//! 3545.7, 8 drones 1581.3 -> 1580.4.
+//! ([`super::territory`]'s `hand_ends`), the hand-over still pays: it catches what the plan
+//! could not foresee.
 
 use crate::planning::cheapest_insertion;
 use crate::world::Position;
 
-use super::Agent;
-use super::rebalance::work_left;
-use super::territory::Row;
+use super::rows::Row;
+use super::work::{Work, work_left};
+use crate::policy::crew::Member;
 
 /// A hand-over must save more than this many steps: smaller ones mostly moved the end of
-/// the scan around (3 drones: `testMixed23` 2378 -> 2628 for a 16-step gain).
+/// the scan around.
 pub(super) const MIN_GAIN: u64 = 100;
 
 /// How far (steps) the receiver's estimated work may end past the team's latest.
@@ -60,13 +49,13 @@ pub(super) struct Placement {
 /// work [`SLACK`] past the team's latest.
 pub(super) fn hand_over(
     rows: &[Row],
-    agents: &[Agent],
+    agents: &[Member<Work>],
     giver: usize,
     at: Position,
     cell_cost: u64,
     d: &impl Fn(Position, Position) -> u64,
 ) -> Option<Placement> {
-    let given: Vec<usize> = agents[giver].rows.iter().copied().collect();
+    let given: Vec<usize> = agents[giver].share.rows.iter().copied().collect();
     let (first, last) = (
         rows[*given.first()?].anchor(),
         rows[*given.last()?].anchor(),
@@ -86,11 +75,12 @@ pub(super) fn hand_over(
         .sum();
     let latest = agents
         .iter()
-        .filter(|a| a.alive)
-        .map(|a| work_left(rows, a, cell_cost))
+        .filter(|a| a.operational)
+        .map(|a| work_left(rows, &a.share, cell_cost))
         .max()
         .unwrap_or(0);
-    let receiver = work_left(rows, &agents[place.agent], cell_cost) + place.added + inner + work;
+    let receiver =
+        work_left(rows, &agents[place.agent].share, cell_cost) + place.added + inner + work;
     (out > place.added + MIN_GAIN && receiver <= latest + SLACK).then_some(place)
 }
 
@@ -100,7 +90,7 @@ pub(super) fn hand_over(
 /// the lower agent, then the earlier place, then the given way round.
 fn cheapest_placement(
     rows: &[Row],
-    agents: &[Agent],
+    agents: &[Member<Work>],
     giver: usize,
     first: Position,
     last: Position,
@@ -108,14 +98,14 @@ fn cheapest_placement(
 ) -> Option<Placement> {
     let mut best: Option<Placement> = None;
     for (j, agent) in agents.iter().enumerate() {
-        if j == giver || !agent.alive {
+        if j == giver || !agent.operational {
             continue;
         }
         // The walk the rows can join: the row it is on, then its rows.
-        let current = agent.current.map(|(r, _)| r);
+        let current = agent.share.current.map(|(r, _)| r);
         let walk: Vec<Position> = current
             .into_iter()
-            .chain(agent.rows.iter().copied())
+            .chain(agent.share.rows.iter().copied())
             .map(|r| rows[r].anchor())
             .collect();
         let dist = |a, b| d(a, b) as i64;
@@ -138,26 +128,17 @@ fn cheapest_placement(
 
 #[cfg(test)]
 mod tests {
-    use std::collections::VecDeque;
-
     use super::*;
     use crate::planning::octile;
-    use crate::policy::online::ScanWalk;
-    use crate::policy::online::motion::Motion;
-    use crate::policy::online::strategy::{DensityWindow, Mode};
+    use crate::policy::crew::Crew;
+    use crate::policy::online::strategy::Mode;
+    use crate::world::Drone;
 
-    fn agent(rows: &[usize], current: Option<usize>, close: usize) -> Agent {
-        Agent {
-            alive: true,
-            rows: rows.iter().copied().collect::<VecDeque<usize>>(),
-            current: current.map(|r| (r, Mode::High)),
-            close: std::iter::repeat_n((0, 0), close).collect(),
-            toured: false,
-            window: DensityWindow::new(16),
-            motion: Motion::default(),
-            scan: ScanWalk::default(),
-            took_over: false,
-        }
+    fn agent(rows: &[usize], current: Option<usize>, close: usize) -> Member<Work> {
+        let mut work = Work::new(rows.iter().copied().collect(), 16);
+        work.current = current.map(|r| (r, Mode::High));
+        work.close = std::iter::repeat_n((0, 0), close).collect();
+        Crew::new([(Drone(1), work)]).members.remove(0)
     }
 
     /// Rows 0..=2 a lane at x = 0 (y = 0, 1, 2), 3..=5 a lane at x = 30 (y = 0, 1, 2), and
@@ -237,7 +218,7 @@ mod tests {
     fn dead_drones_and_the_giver_are_never_receivers() {
         let rows = map();
         let mut dead = agent(&[1, 2], Some(0), 0);
-        dead.alive = false;
+        dead.operational = false;
         let agents = vec![dead, agent(&[7, 6], None, 0)];
         assert_eq!(hand_over(&rows, &agents, 1, (30, 2), 6, &octile), None);
         // A receiver that is idle (no row, no rows) has no walk to join.
