@@ -98,3 +98,28 @@ impl Drop for Tmpfs {
         let _ = Command::new("umount").arg(self.dir.path()).status();
     }
 }
+
+/// Writes to `path` the replay of High Sweep First on the thesis's 3×3 map (34 steps, the
+/// `script` policy), which several tests edit or draw.
+pub fn record_hsfp_replay(path: &Path) {
+    let out = Command::new(env!("CARGO_BIN_EXE_oprc"))
+        .args(["run", "environments/thesis-fig3-1-3x3.env"])
+        .args(["--script", "1:Ascend 1:NE 1:Descend", "--replay"])
+        .arg(path)
+        .output()
+        .expect("oprc runs");
+    assert!(out.status.success(), "{out:?}");
+}
+
+/// That `out` is a failure with exit code `code` and one line on stderr holding `fragment`,
+/// and no panic.
+pub fn assert_one_line_error(out: &std::process::Output, code: i32, fragment: &str) {
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(code), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(stderr.contains(fragment), "{fragment:?} not in: {stderr}");
+    assert!(
+        !stderr.contains("panicked") && !stderr.contains("internal error"),
+        "{stderr}"
+    );
+}

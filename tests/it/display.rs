@@ -5,6 +5,8 @@
 
 use std::process::{Command, Output};
 
+use crate::common::{assert_one_line_error, record_hsfp_replay};
+
 /// A display number with no X server: neither its socket file nor its abstract socket
 /// exists.
 fn dead_display() -> String {
@@ -37,29 +39,13 @@ fn oprc(display: Option<&str>, wayland: Option<&str>, args: &[&str]) -> Output {
 
 fn replay(dir: &std::path::Path) -> String {
     let path = dir.join("r.json");
-    let out = oprc(
-        None,
-        None,
-        &[
-            "run",
-            "environments/thesis-fig3-1-3x3.env",
-            "--script",
-            "1:Ascend 1:NE 1:Descend",
-            "--replay",
-            path.to_str().unwrap(),
-        ],
-    );
-    assert!(out.status.success());
+    record_hsfp_replay(&path);
     path.display().to_string()
 }
 
 /// Exit 1, one stderr line holding `fragment`, no panic.
 fn assert_refused(out: &Output, fragment: &str) {
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
-    assert_eq!(stderr.lines().count(), 1, "{stderr}");
-    assert!(stderr.contains(fragment), "{stderr}");
-    assert!(!stderr.contains("panicked") && !stderr.contains("internal error"));
+    assert_one_line_error(out, 1, fragment);
 }
 
 #[test]

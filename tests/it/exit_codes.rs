@@ -10,18 +10,7 @@ use crate::cases::{Case, ERROR, FOUR, HSFP, USAGE, args, check_all};
 fn hsfp_replay() -> Vec<u8> {
     let dir = tempfile::tempdir().expect("a temporary folder");
     let path = dir.path().join("r.json");
-    let out = Command::new(env!("CARGO_BIN_EXE_oprc"))
-        .args([
-            "run",
-            "environments/thesis-fig3-1-3x3.env",
-            "--script",
-            HSFP,
-        ])
-        .arg("--replay")
-        .arg(&path)
-        .output()
-        .expect("oprc runs");
-    assert!(out.status.success(), "{out:?}");
+    crate::common::record_hsfp_replay(&path);
     std::fs::read(&path).expect("the replay was written")
 }
 

@@ -11,6 +11,8 @@ use std::path::PathBuf;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
+use crate::common::{assert_one_line_error, record_hsfp_replay};
+
 const MAP: &str = "environments/thesis-fig3-1-3x3.env";
 const OPRC: &str = env!("CARGO_BIN_EXE_oprc");
 
@@ -63,26 +65,20 @@ impl Setup {
         )
     }
 
-    /// A replay of the 3×3 map whose policy is the escaping program, to re-run.
-    fn replay(&self) -> PathBuf {
+    /// A replay of the 3×3 map whose policy is `policy` (a JSON policy spec), to re-run.
+    fn replay_naming(&self, policy: serde_json::Value) -> PathBuf {
         let path = self.path("r.json");
-        let out = Command::new(OPRC)
-            .args([
-                "run",
-                MAP,
-                "--script",
-                "1:Ascend 1:NE 1:Descend",
-                "--replay",
-            ])
-            .arg(&path)
-            .output()
-            .expect("oprc runs");
-        assert!(out.status.success(), "{out:?}");
+        record_hsfp_replay(&path);
         let mut replay: serde_json::Value =
             serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
-        replay["policy"] = serde_json::json!({"name": self.policy(), "params": {"timeout": 60}});
+        replay["policy"] = policy;
         std::fs::write(&path, serde_json::to_vec(&replay).unwrap()).unwrap();
         path
+    }
+
+    /// A replay whose policy is the escaping program.
+    fn replay(&self) -> PathBuf {
+        self.replay_naming(serde_json::json!({"name": self.policy(), "params": {"timeout": 60}}))
     }
 
     /// The three process ids, once the program has written them.
@@ -228,25 +224,9 @@ fn a_timed_out_program_takes_even_its_setsid_descendants_with_it() {
 #[test]
 fn a_replay_starts_no_program_unless_allowed() {
     let setup = Setup::new();
-    let replay = setup.path("r.json");
-    let out = Command::new(OPRC)
-        .args([
-            "run",
-            MAP,
-            "--script",
-            "1:Ascend 1:NE 1:Descend",
-            "--replay",
-        ])
-        .arg(&replay)
-        .output()
-        .expect("oprc runs");
-    assert!(out.status.success());
     let marker = setup.path("pwned");
-    let mut edited: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(&replay).unwrap()).unwrap();
-    edited["policy"] =
-        serde_json::json!({"name": format!("cmd:touch '{}'", marker.display()), "params": {}});
-    std::fs::write(&replay, serde_json::to_vec(&edited).unwrap()).unwrap();
+    let touch = format!("cmd:touch '{}'", marker.display());
+    let replay = setup.replay_naming(serde_json::json!({"name": touch, "params": {}}));
 
     let verify = |extra: &[&str]| {
         Command::new(OPRC)
@@ -258,11 +238,7 @@ fn a_replay_starts_no_program_unless_allowed() {
     };
     // Verifying the history alone starts nothing, and holds.
     assert!(verify(&[]).status.success());
-    let refused = verify(&["--rerun"]);
-    let stderr = String::from_utf8_lossy(&refused.stderr);
-    assert_eq!(refused.status.code(), Some(1), "{stderr}");
-    assert_eq!(stderr.lines().count(), 1, "{stderr}");
-    assert!(stderr.contains("--allow-cmd"), "{stderr}");
+    assert_one_line_error(&verify(&["--rerun"]), 1, "--allow-cmd");
     assert!(!marker.exists(), "the replay's program ran");
 
     // Allowed, it runs; `touch` exits at once, and verify says why the rerun differs.

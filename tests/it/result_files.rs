@@ -10,7 +10,7 @@ use std::fs::File;
 use std::path::Path;
 use std::process::{Command, Output};
 
-use crate::common::Tmpfs;
+use crate::common::{Tmpfs, assert_one_line_error, record_hsfp_replay};
 
 const MAP: &str = "environments/thesis-fig3-1-3x3.env";
 
@@ -56,13 +56,7 @@ fn a_results_file_another_process_holds_is_left_alone() {
     holder.lock().expect("the test takes the lock");
     for extra in [&[][..], &["--resume"]] {
         let second = batch(&out, "0..6", extra);
-        let stderr = String::from_utf8_lossy(&second.stderr);
-        assert_eq!(second.status.code(), Some(1), "{extra:?}: {stderr}");
-        assert_eq!(stderr.lines().count(), 1, "{stderr}");
-        assert!(
-            stderr.contains("being written by another process"),
-            "{stderr}"
-        );
+        assert_one_line_error(&second, 1, "being written by another process");
         assert_eq!(std::fs::read(&out).unwrap(), text, "the file was touched");
     }
     drop(holder);
@@ -119,14 +113,7 @@ fn a_full_disk_leaves_a_results_file_of_whole_lines() {
         } else {
             &["--resume"]
         };
-        let run = batch(&out, "0..400", extra);
-        let stderr = String::from_utf8_lossy(&run.stderr);
-        assert_eq!(run.status.code(), Some(1), "{attempt}: {stderr}");
-        assert_eq!(stderr.lines().count(), 1, "{attempt}: {stderr}");
-        assert!(
-            stderr.contains("No space left on device"),
-            "{attempt}: {stderr}"
-        );
+        assert_one_line_error(&batch(&out, "0..400", extra), 1, "No space left on device");
         let seeds = seeds_of(&out);
         assert!(
             !seeds.is_empty() && seeds.len() < 400,
@@ -143,15 +130,7 @@ fn export_stops_at_the_first_frame_it_cannot_write() {
     };
     let dir = tempfile::tempdir().unwrap();
     let replay = dir.path().join("r.json");
-    let recorded = oprc(&[
-        "run",
-        MAP,
-        "--script",
-        "1:Ascend 1:NE 1:Descend",
-        "--replay",
-        replay.to_str().unwrap(),
-    ]);
-    assert!(recorded.status.success());
+    record_hsfp_replay(&replay);
     let frames = disk.path().join("frames");
     let run = oprc(&[
         "export",
@@ -161,10 +140,7 @@ fn export_stops_at_the_first_frame_it_cannot_write() {
         "--every",
         "1",
     ]);
-    let stderr = String::from_utf8_lossy(&run.stderr);
-    assert_eq!(run.status.code(), Some(1), "{stderr}");
-    assert_eq!(stderr.lines().count(), 1, "{stderr}");
-    assert!(stderr.contains("No space left on device"), "{stderr}");
+    assert_one_line_error(&run, 1, "No space left on device");
     let mut names: Vec<String> = std::fs::read_dir(&frames)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
