@@ -131,13 +131,13 @@ impl Pending {
         spec: PolicySpec,
         config: ScenarioConfig,
     ) -> anyhow::Result<Session> {
-        let where_ = || format!("environment file {}", env_path.display());
+        let in_env = || format!("environment file {}", env_path.display());
         let policy = match self {
-            Pending::Manual => return Session::manual(env, config).with_context(where_),
+            Pending::Manual => return Session::manual(env, config).with_context(in_env),
             Pending::Built(policy) => policy,
             Pending::Program(spec) => flags::build_policy(&spec, &context(&config))?,
         };
-        Session::live(env, config, spec, Box::new(policy)).with_context(where_)
+        Session::live(env, config, spec, Box::new(policy)).with_context(in_env)
     }
 }
 
