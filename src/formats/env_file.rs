@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use thiserror::Error;
 
-use crate::world::{DetailReq, Environment, Patch};
+use crate::world::{DetailReq, EnvError, Environment, Patch};
 
 #[derive(Debug, Error, PartialEq, Eq)]
 pub enum EnvFileError {
@@ -24,6 +24,13 @@ pub enum EnvFileError {
     Empty,
     #[error("the file has no cell: no 'H' or 'L'")]
     NoCells,
+    #[error(
+        "line {line}, column {column}: a cell farther than {} from the first line or column",
+        i32::MAX
+    )]
+    TooFar { line: usize, column: usize },
+    #[error("{0}")]
+    Unusable(EnvError),
 }
 
 /// Parses `.env` text. Lines end in `\n` or `\r\n`; trailing spaces and empty lines mean
@@ -57,13 +64,19 @@ pub fn parse(text: &str) -> Result<Environment, EnvFileError> {
                     });
                 }
             };
-            let pos = (i32::try_from(x), i32::try_from(y));
-            if let (Ok(x), Ok(y)) = pos {
-                patches.push(((x, y), Patch(detail)));
-            }
+            let (Ok(x), Ok(y)) = (i32::try_from(x), i32::try_from(y)) else {
+                return Err(EnvFileError::TooFar {
+                    line: y + 1,
+                    column: x + 1,
+                });
+            };
+            patches.push(((x, y), Patch(detail)));
         }
     }
-    Environment::from_patches(patches).map_err(|_| EnvFileError::NoCells)
+    Environment::from_patches(patches).map_err(|e| match e {
+        EnvError::NoCells => EnvFileError::NoCells,
+        other => EnvFileError::Unusable(other),
+    })
 }
 
 /// Writes `.env` text: lines from the lowest y up, no trailing spaces, `\n` after each line.
@@ -216,5 +229,34 @@ mod tests {
         let env = parse(text).unwrap();
         assert_eq!(write(&env), text);
         assert_eq!(parse(&write(&env)).unwrap(), env);
+    }
+
+    /// Two cells far apart on a few hundred kilobytes of text: the dense bounding box would
+    /// need width × height slots (a 200 KB file once aborted allocating 20 GB).
+    #[test]
+    fn a_bounding_box_over_the_maximum_is_refused_at_once() {
+        use crate::world::MAX_GRID_CELLS;
+        let corners =
+            |side: usize| format!("H{}{}H\n", "\n".repeat(side - 1), " ".repeat(side - 1));
+        let too_large = parse(&corners(10_001)).unwrap_err();
+        assert_eq!(
+            too_large,
+            EnvFileError::Unusable(EnvError::TooLarge {
+                width: 10_001,
+                height: 10_001
+            })
+        );
+        assert!(
+            too_large.to_string().contains("10001 × 10001"),
+            "{too_large}"
+        );
+        let wide = parse(&corners(100_000)).unwrap_err();
+        assert!(matches!(
+            wide,
+            EnvFileError::Unusable(EnvError::TooLarge { .. })
+        ));
+        // At the maximum it is a map.
+        let at_most = parse(&corners(10_000)).unwrap();
+        assert_eq!(at_most.grid().len(), MAX_GRID_CELLS);
     }
 }

@@ -19,8 +19,12 @@ pub use shuffle::shuffle;
 
 /// Redraws a leaf generator makes before it gives up on producing a connected map.
 pub const MAX_TRIES: u32 = 1000;
-/// Largest width or height a spec may ask for.
+/// Largest width or height a spec may ask for; also the largest `border_variation` and
+/// hole radius, which cannot reach farther than the box anyway.
 pub const MAX_SIDE: u32 = 10_000;
+/// Most holes a leaf may cut: each one scans the footprint for its centre, so an unbounded
+/// count (10^9 once) is an unbounded run.
+pub const MAX_HOLES: u32 = 1000;
 
 /// A distribution of environments (the JSON of docs/generator-spec.md).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -274,6 +278,23 @@ impl Shape<'_> {
                 return Err(SpecError {
                     path: format!("{at}.{name}"),
                     message: format!("{side} is not a side length (from 1 to {MAX_SIDE})"),
+                });
+            }
+        }
+        let limits = [
+            ("border_variation", self.border_variation, MAX_SIDE),
+            ("holes.count", self.holes.map_or(0, |h| h.count), MAX_HOLES),
+            (
+                "holes.max_radius",
+                self.holes.map_or(0, |h| h.max_radius),
+                MAX_SIDE,
+            ),
+        ];
+        for (name, value, max) in limits {
+            if value > max {
+                return Err(SpecError {
+                    path: format!("{at}.{name}"),
+                    message: format!("{value} is more than the maximum, {max}"),
                 });
             }
         }

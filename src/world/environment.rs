@@ -158,11 +158,19 @@ impl Footprint {
     }
 }
 
+/// Most slots (in bounds or not) an environment's bounding box may hold: 10 000 × 10 000, the
+/// largest map the generator draws.
+pub const MAX_GRID_CELLS: usize = 100_000_000;
+
 /// Why an environment cannot be used.
 #[derive(Debug, Error, PartialEq, Eq)]
 pub enum EnvError {
     #[error("the environment has no in-bounds cell")]
     NoCells,
+    #[error(
+        "the map's bounding box is {width} × {height} cells; at most {MAX_GRID_CELLS} are allowed"
+    )]
+    TooLarge { width: i64, height: i64 },
     #[error("start position ({}, {}) is out of bounds", .0.0, .0.1)]
     StartOutOfBounds(Position),
     #[error(
@@ -209,10 +217,16 @@ impl Environment {
         let max_x = patches.iter().map(|(p, _)| p.0).max().unwrap_or(0);
         let min_y = patches.iter().map(|(p, _)| p.1).min().unwrap_or(0);
         let max_y = patches.iter().map(|(p, _)| p.1).max().unwrap_or(0);
+        let width = i64::from(max_x) - i64::from(min_x) + 1;
+        let height = i64::from(max_y) - i64::from(min_y) + 1;
+        // Stored densely: two far-apart cells would otherwise ask for width × height slots.
+        if width * height > MAX_GRID_CELLS as i64 {
+            return Err(EnvError::TooLarge { width, height });
+        }
         let grid = Grid {
             origin: (min_x, min_y),
-            width: max_x - min_x + 1,
-            height: max_y - min_y + 1,
+            width: width as i32,
+            height: height as i32,
         };
         let mut in_bounds = vec![false; grid.len()];
         let mut details = vec![DetailReq::Far; grid.len()];

@@ -22,8 +22,8 @@ pub use drone::{
 pub use dropout::{Failure, FailurePlan};
 pub use ensemble::{EnsembleStatus, NextActions, find_drone};
 pub use environment::{
-    DetailReq, EnvError, Environment, Footprint, Grid, NEIGHBOR_OFFSETS, Patch, Position,
-    block_around,
+    DetailReq, EnvError, Environment, Footprint, Grid, MAX_GRID_CELLS, NEIGHBOR_OFFSETS, Patch,
+    Position, block_around,
 };
 pub use knowledge::{EnvironmentInfo, PatchInfo};
 pub use scenario::{

@@ -59,6 +59,16 @@ fn bad_env_files() {
         )
         .file("split.env", "LLL\n\nLL\n"),
         Case::new(
+            "two cells 100 000 lines and columns apart (a 10^10-slot box)",
+            run("wide.env"),
+            ERROR,
+            &["wide.env", "100001 × 100000", "at most 100000000"],
+        )
+        .file(
+            "wide.env",
+            format!("H{}{}H\n", "\n".repeat(99_999), " ".repeat(100_000)),
+        ),
+        Case::new(
             "not UTF-8",
             run("latin1.env"),
             ERROR,

@@ -340,6 +340,54 @@ fn bad_specs_are_refused_with_the_path_of_the_bad_field() {
     }
 }
 
+/// Every count in a spec has a maximum (issue 17, row 10: `holes: {count: 1000000000}` ran
+/// with no output for minutes): over it, the spec is refused naming the field; at it, maps
+/// are drawn.
+#[test]
+fn every_count_in_a_spec_has_a_maximum() {
+    use oprc::generate::{MAX_HOLES, MAX_SIDE};
+    let leaf = |variation: u32, count: u32, radius: u32| {
+        format!(
+            r#"{{"clustered": {{"close_probability": 0.2, "neighbor_effect": 0.1, "width": 30,
+                "height": 20, "border_variation": {variation},
+                "holes": {{"count": {count}, "max_radius": {radius}}}}}}}"#
+        )
+    };
+    let over = [
+        (
+            leaf(0, 1_000_000_000, 1),
+            "clustered.holes.count: 1000000000 is more than the maximum, 1000",
+        ),
+        (
+            leaf(0, 1, u32::MAX),
+            "clustered.holes.max_radius: 4294967295 is more than the maximum, 10000",
+        ),
+        (
+            leaf(MAX_SIDE + 1, 1, 1),
+            "clustered.border_variation: 10001 is more than the maximum, 10000",
+        ),
+    ];
+    for (text, expected) in over {
+        assert_eq!(
+            Generator::from_json(&text).unwrap_err().to_string(),
+            expected
+        );
+    }
+    let at_most = Generator::from_json(&leaf(MAX_SIDE, MAX_HOLES, MAX_SIDE)).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let spec = dir.path().join("spec.json");
+    std::fs::write(&spec, serde_json::to_string(&at_most).unwrap()).unwrap();
+    let out = Command::new(OPRC)
+        .args(["generate", "--count", "2", "--spec"])
+        .arg(&spec)
+        .arg("--out")
+        .arg(dir.path().join("maps"))
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{out:?}");
+    assert!(dir.path().join("maps/map-0001.env").exists());
+}
+
 /// A folder that already holds files is refused unless --force; a missing spec is named.
 #[test]
 fn generate_refuses_an_occupied_folder_and_a_missing_spec() {
