@@ -1,7 +1,8 @@
-//! Batches stream (issue 17, item 3): scenarios are made as they are due, so a batch over
-//! any range of u64 seeds starts at once and its memory does not grow with the range, with
-//! `--shard` and with `--resume` alike. Each test starts a huge batch, lets it write some
-//! lines, reads its peak memory from /proc and stops it.
+//! Work is bounded by what was asked (issue 17, items 3 and 7). Batches stream: scenarios
+//! are made as they are due, so a batch over any range of u64 seeds starts at once and its
+//! memory does not grow with the range, with `--shard` and with `--resume` alike. Each of
+//! those tests starts a huge batch, lets it write some lines, reads its peak memory from
+//! /proc and stops it.
 
 use std::path::Path;
 use std::process::{Child, Command, Stdio};
@@ -130,4 +131,42 @@ fn resuming_a_huge_batch_starts_at_once_in_bounded_memory() {
     seeds.sort_unstable();
     seeds.dedup();
     assert_eq!(seeds.len(), all, "--resume ran a scenario the file held");
+}
+
+/// `--time-limit` bounds the whole run, planning included (issue 17, row 9): `online` on a
+/// one-row map of 10^6 cells with `--time-limit 1` ends, with the scenario not completed.
+/// The deadline only tells a hang from a slow machine; it is no timing figure.
+#[test]
+#[ignore = "online plans the whole map before its first step; bounded on branch `scaling`"]
+fn a_time_limit_bounds_online_planning_on_a_million_cells() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = dir.path().join("line.env");
+    std::fs::write(&map, format!("{}\n", "L".repeat(1_000_000))).unwrap();
+    let mut run = Command::new(env!("CARGO_BIN_EXE_oprc"))
+        .args([
+            "run",
+            map.to_str().unwrap(),
+            "--policy",
+            "online",
+            "--drones",
+            "3",
+        ])
+        .args(["--time-limit", "1", "--json"])
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("oprc starts");
+    let deadline = Instant::now() + Duration::from_secs(300);
+    while run.try_wait().unwrap().is_none() {
+        if Instant::now() > deadline {
+            let _ = run.kill();
+            panic!("oprc run --time-limit 1 had not ended after 300 s");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let out = run.wait_with_output().unwrap();
+    assert!(out.status.success(), "{out:?}");
+    let line: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(line["completed"], false, "{line}");
 }
