@@ -24,6 +24,8 @@ const HEIGHT: u32 = 720;
 pub struct ViewArgs {
     /// A replay (.json) to play back, or an environment (.env) to run live with --policy.
     file: PathBuf,
+    /// A second replay of the same map: both play side by side on one timeline.
+    compare: Option<PathBuf>,
     /// For an .env file: the policy to run (see `oprc policies`).
     #[arg(long, short, default_value = "random")]
     policy: String,
@@ -102,6 +104,12 @@ fn check_window_or_export() -> anyhow::Result<()> {
     })
 }
 
+/// A file's name without its folder and extension: what headers call its map.
+fn stem(path: &Path) -> String {
+    path.file_stem()
+        .map_or_else(String::new, |s| s.to_string_lossy().into_owned())
+}
+
 /// The policy the flags name, built before the window is asked for so that a bad name or
 /// parameter is reported as such; an external program is only checked then, and started
 /// once the window can open.
@@ -132,12 +140,15 @@ impl Pending {
         config: ScenarioConfig,
     ) -> anyhow::Result<Session> {
         let in_env = || format!("environment file {}", env_path.display());
-        let policy = match self {
-            Pending::Manual => return Session::manual(env, config).with_context(in_env),
-            Pending::Built(policy) => policy,
-            Pending::Program(spec) => flags::build_policy(&spec, &context(&config))?,
+        let session = match self {
+            Pending::Manual => Session::manual(env, config),
+            Pending::Built(policy) => Session::live(env, config, spec, Box::new(policy)),
+            Pending::Program(program) => {
+                let policy = flags::build_policy(&program, &context(&config))?;
+                Session::live(env, config, spec, Box::new(policy))
+            }
         };
-        Session::live(env, config, spec, Box::new(policy)).with_context(in_env)
+        Ok(session.with_context(in_env)?.named(&stem(env_path)))
     }
 }
 
@@ -151,6 +162,16 @@ fn context(config: &ScenarioConfig) -> PolicyContext {
 /// `oprc view`: the file is read (and refused) before the display is asked for.
 pub fn view(args: ViewArgs) -> anyhow::Result<i32> {
     let is_env = args.file.extension().is_some_and(|e| e == "env");
+    let title = format!("oprc view {}", args.file.display());
+    if let Some(other) = &args.compare {
+        if is_env {
+            bail!("compare mode takes two replays (.json), not an environment file");
+        }
+        let [a, b] = replay_pair(&args.file, other)?;
+        check_window_or_export()?;
+        let title = format!("{title} vs {}", other.display());
+        return open(ViewerState::compare(a, b, WIDTH, HEIGHT), &title);
+    }
     let session = if is_env {
         let env = Arc::new(env_file::read(&args.file)?);
         let spec = PolicySpec::named(&args.policy);
@@ -163,14 +184,36 @@ pub fn view(args: ViewArgs) -> anyhow::Result<i32> {
         check_window_or_export()?;
         pending.session(env, &args.file, spec, config)?
     } else {
-        let recorded = replay::read(&args.file)?;
-        let session = Session::from_replay(&recorded)
-            .with_context(|| format!("replay {}", args.file.display()))?;
+        let session = replay_session(&args.file)?;
         check_window_or_export()?;
         session
     };
-    let title = format!("oprc view {}", args.file.display());
     open(ViewerState::new(session, WIDTH, HEIGHT), &title)
+}
+
+/// A replay file as a session, its map named by the file's stem when the replay names none.
+fn replay_session(path: &Path) -> anyhow::Result<Session> {
+    let recorded = replay::read(path)?;
+    Session::from_replay_named(&recorded, &stem(path))
+        .with_context(|| format!("replay {}", path.display()))
+}
+
+/// Two replays of one map, refused when their maps differ.
+pub(crate) fn replay_pair(a: &Path, b: &Path) -> anyhow::Result<[Session; 2]> {
+    let (ra, rb) = (replay::read(a)?, replay::read(b)?);
+    if ra.environment != rb.environment {
+        bail!(
+            "{} and {} are replays of different maps; compare mode shows two runs of one map",
+            a.display(),
+            b.display()
+        );
+    }
+    Ok([
+        Session::from_replay_named(&ra, &stem(a))
+            .with_context(|| format!("replay {}", a.display()))?,
+        Session::from_replay_named(&rb, &stem(b))
+            .with_context(|| format!("replay {}", b.display()))?,
+    ])
 }
 
 pub fn play(args: PlayArgs) -> anyhow::Result<i32> {
@@ -242,7 +285,7 @@ pub fn demo() -> anyhow::Result<i32> {
     )?;
     let (outcome, _) = Scenario::new(Arc::clone(&env), policy, &config)?.run();
     let recorded = replay::Replay::record(&env, &config, spec, &outcome);
-    let session = Session::from_replay(&recorded)?;
+    let session = Session::from_replay_named(&recorded, "demo map")?;
     let mut state = ViewerState::new(session, WIDTH, HEIGHT);
     state.say(format!(
         "demo: {DEMO_DRONES} drones, policy '{name}', {} steps; Space plays, h for help",

@@ -70,8 +70,11 @@ pub fn rerun(replay: &Replay, programs: Programs) -> Result<Rerun, RerunError> {
     let (outcome, _) = Scenario::new(Arc::new(env.clone()), policy, &config)
         .map_err(ReplayError::from)?
         .run();
+    let mut again = Replay::record(&env, &config, replay.policy.clone(), &outcome);
+    // The name is the file's, not the run's: the rerun keeps it.
+    again.map = replay.map.clone();
     Ok(Rerun {
-        replay: Replay::record(&env, &config, replay.policy.clone(), &outcome),
+        replay: again,
         error: outcome.error.clone().map(|e| (e, outcome.time)),
     })
 }

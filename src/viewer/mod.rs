@@ -5,9 +5,13 @@
 
 #[cfg(feature = "viewer")]
 pub mod display;
+pub mod input;
 pub mod overlay;
+mod picture;
 pub mod session;
 pub mod state;
+#[cfg(test)]
+mod tests;
 #[cfg(feature = "viewer")]
 pub mod window;
 
