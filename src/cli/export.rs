@@ -13,6 +13,7 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
+use super::flags::bad_flag;
 use crate::formats::atomic::{make_ordinary, temp_file_beside, write_atomically};
 use crate::formats::replay;
 use crate::render::map::environment_image;
@@ -204,13 +205,16 @@ pub fn run(args: ExportArgs) -> anyhow::Result<i32> {
     let end = runs.iter().map(|r| r.timeline.end()).max().unwrap_or(0);
     let to = args.to.unwrap_or(end);
     if to > end {
-        bail!(
+        return Err(bad_flag(format!(
             "--to {to} is after the replay's end at t = {end}; leave --to out to export up to \
              the end"
-        );
+        )));
     }
     if args.from > to {
-        bail!("--from {} is after --to {to}; nothing to export", args.from);
+        return Err(bad_flag(format!(
+            "--from {} is after --to {to}; nothing to export",
+            args.from
+        )));
     }
     let every = match (args.every, args.speed) {
         (Some(n), _) => n,
@@ -229,6 +233,9 @@ pub fn run(args: ExportArgs) -> anyhow::Result<i32> {
         }
     };
     let times = frame_times(args.from, to, every);
+    if args.renderer == Renderer::Gl {
+        check_gl(&args)?;
+    }
     if let Some(out) = &args.out {
         std::fs::create_dir_all(out)
             .with_context(|| format!("cannot create folder {}", out.display()))?;
@@ -245,12 +252,7 @@ pub fn run(args: ExportArgs) -> anyhow::Result<i32> {
     };
 
     if args.renderer == Renderer::Gl {
-        if args.gif.is_some() || args.video.is_some() {
-            bail!("--gif and --video need the CPU renderer; leave out --renderer gl");
-        }
-        let Some(out) = args.out.clone() else {
-            bail!("--renderer gl writes PNG frames: give --out DIR");
-        };
+        let out = args.out.clone().expect("checked by check_gl");
         return run_gl(
             out,
             runs,
@@ -274,23 +276,26 @@ pub fn run(args: ExportArgs) -> anyhow::Result<i32> {
     let keep_images = gif.is_some() || video.is_some();
     for batch in times.chunks(BATCH) {
         let frames = frames_of(&runs, batch);
-        let drawn: Vec<anyhow::Result<Option<Image>>> = frames
+        // Drawn and encoded in parallel, written in time order: the first frame that cannot be
+        // written (a full disk) ends the export, so the frames on disk never skip a step.
+        let drawn: Vec<(Time, Option<Vec<u8>>, Option<Image>)> = frames
             .par_iter()
             .zip(batch)
             .map_init(CpuRenderer::new, |renderer, (frames, &t)| {
                 let scene = picture(&runs, frames, t, &layout, &env_image, args.annotations);
                 let image = renderer.render(&scene);
-                if let Some(out) = &args.out {
-                    let path = out.join(frame_name(t, digits));
-                    write_atomically(&path, &encode_png(&image))
-                        .with_context(|| format!("cannot write frame {}", path.display()))?;
-                }
-                progress.inc(1);
-                Ok(keep_images.then_some(image))
+                let png = args.out.is_some().then(|| encode_png(&image));
+                (t, png, keep_images.then_some(image))
             })
             .collect();
-        for result in drawn {
-            let Some(image) = result? else {
+        for (t, png, image) in drawn {
+            if let (Some(out), Some(png)) = (&args.out, png) {
+                let path = out.join(frame_name(t, digits));
+                write_atomically(&path, &png)
+                    .with_context(|| format!("cannot write frame {}", path.display()))?;
+            }
+            progress.inc(1);
+            let Some(image) = image else {
                 continue;
             };
             if let Some(video) = video.as_mut() {
@@ -330,6 +335,24 @@ pub fn run(args: ExportArgs) -> anyhow::Result<i32> {
     Ok(0)
 }
 
+/// Whether `--renderer gl` can draw: before any file is written.
+fn check_gl(args: &ExportArgs) -> anyhow::Result<()> {
+    if args.gif.is_some() || args.video.is_some() {
+        return Err(bad_flag(
+            "--gif and --video need the CPU renderer; leave out --renderer gl",
+        ));
+    }
+    if args.out.is_none() {
+        return Err(bad_flag("--renderer gl writes PNG frames: give --out DIR"));
+    }
+    if !cfg!(feature = "viewer") {
+        return Err(bad_flag(
+            "--renderer gl: this oprc was built without the viewer (cargo feature `viewer`); use --renderer cpu",
+        ));
+    }
+    super::view::check_window()
+}
+
 /// `--renderer gl`: the same frames drawn by macroquad into a render target and read back.
 #[allow(clippy::too_many_arguments)]
 fn run_gl(
@@ -354,9 +377,9 @@ fn run_gl(
             env_image,
             annotations,
         );
-        bail!(
-            "this oprc was built without the viewer (cargo feature `viewer`), so --renderer gl is not available; use --renderer cpu"
-        )
+        Err(bad_flag(
+            "--renderer gl needs the viewer (cargo feature `viewer`)",
+        ))
     }
     #[cfg(feature = "viewer")]
     {
@@ -365,20 +388,25 @@ fn run_gl(
         let to = times.last().copied().unwrap_or(0);
         let scene_times = times.clone();
         let dir = out.clone();
-        crate::viewer::window::render_offscreen(
-            layout.width,
-            layout.height,
-            move |i| {
-                let t = *scene_times.get(i)?;
-                let frames = frames_of(&runs, &[t]).pop()?;
-                Some(picture(&runs, &frames, t, &layout, &env_image, annotations))
-            },
-            move |i, image| {
-                let path = dir.join(frame_name(times[i], digits));
-                write_atomically(&path, &encode_png(&image))
-                    .with_context(|| format!("cannot write frame {}", path.display()))
-            },
-        )?;
+        // The display was probed; should miniquad still panic, the panic is one error line.
+        crate::batch::install_quiet_hook();
+        crate::batch::catch(move || {
+            crate::viewer::window::render_offscreen(
+                layout.width,
+                layout.height,
+                move |i| {
+                    let t = *scene_times.get(i)?;
+                    let frames = frames_of(&runs, &[t]).pop()?;
+                    Some(picture(&runs, &frames, t, &layout, &env_image, annotations))
+                },
+                move |i, image| {
+                    let path = dir.join(frame_name(times[i], digits));
+                    write_atomically(&path, &encode_png(&image))
+                        .with_context(|| format!("cannot write frame {}", path.display()))
+                },
+            )
+        })
+        .map_err(|why| anyhow::anyhow!("the GL renderer failed: {why}"))??;
         super::emit(&format!(
             "wrote {count} frames to {} (t = {from} to {to}, every {every} steps, gl)\n",
             out.display()

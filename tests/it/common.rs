@@ -63,3 +63,63 @@ pub fn run_oprc_within(
         stderr: stderr.join().expect("stderr reader"),
     })
 }
+
+/// A small tmpfs mounted on a temporary folder, to fill a disk on purpose; unmounted when
+/// dropped. Mounting needs root (CAP_SYS_ADMIN): elsewhere [`Tmpfs::mount`] gives `None` and
+/// the test says it was skipped.
+pub struct Tmpfs {
+    dir: tempfile::TempDir,
+}
+
+impl Tmpfs {
+    pub fn mount(bytes: u64) -> Option<Tmpfs> {
+        let dir = tempfile::tempdir().ok()?;
+        let mounted = Command::new("mount")
+            .args(["-t", "tmpfs", "-o", &format!("size={bytes}"), "tmpfs"])
+            .arg(dir.path())
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .status()
+            .is_ok_and(|s| s.success());
+        if !mounted {
+            eprintln!("skipped: cannot mount a tmpfs (not root?)");
+            return None;
+        }
+        Some(Tmpfs { dir })
+    }
+
+    pub fn path(&self) -> &Path {
+        self.dir.path()
+    }
+}
+
+impl Drop for Tmpfs {
+    fn drop(&mut self) {
+        let _ = Command::new("umount").arg(self.dir.path()).status();
+    }
+}
+
+/// Writes to `path` the replay of High Sweep First on the thesis's 3×3 map (34 steps, the
+/// `script` policy), which several tests edit or draw.
+pub fn record_hsfp_replay(path: &Path) {
+    let out = Command::new(env!("CARGO_BIN_EXE_oprc"))
+        .args(["run", "environments/thesis-fig3-1-3x3.env"])
+        .args(["--script", "1:Ascend 1:NE 1:Descend", "--replay"])
+        .arg(path)
+        .output()
+        .expect("oprc runs");
+    assert!(out.status.success(), "{out:?}");
+}
+
+/// That `out` is a failure with exit code `code` and one line on stderr holding `fragment`,
+/// and no panic.
+pub fn assert_one_line_error(out: &std::process::Output, code: i32, fragment: &str) {
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(code), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(stderr.contains(fragment), "{fragment:?} not in: {stderr}");
+    assert!(
+        !stderr.contains("panicked") && !stderr.contains("internal error"),
+        "{stderr}"
+    );
+}
