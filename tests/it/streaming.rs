@@ -137,7 +137,6 @@ fn resuming_a_huge_batch_starts_at_once_in_bounded_memory() {
 /// one-row map of 10^6 cells with `--time-limit 1` ends, with the scenario not completed.
 /// The deadline only tells a hang from a slow machine; it is no timing figure.
 #[test]
-#[ignore = "online plans the whole map before its first step; bounded on branch `scaling`"]
 fn a_time_limit_bounds_online_planning_on_a_million_cells() {
     let dir = tempfile::tempdir().unwrap();
     let map = dir.path().join("line.env");
