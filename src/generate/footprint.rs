@@ -1,4 +1,5 @@
-//! Random footprints (`randomFootprint`) and holes (`hole`), thesis section 2.1.4.
+//! Footprints: the thesis's random quadrilaterals (`randomFootprint`) and holes (`hole`),
+//! section 2.1.4, and rectangles for the structured kinds.
 
 use rand_chacha::rand_core::Rng;
 
@@ -11,6 +12,8 @@ pub struct Mask {
     width: i32,
     height: i32,
     cells: Vec<bool>,
+    /// In-bounds cells per row, so that counting them and finding the k-th is cheap.
+    row_counts: Vec<u32>,
 }
 
 impl Mask {
@@ -19,7 +22,14 @@ impl Mask {
             width: width as i32,
             height: height as i32,
             cells: vec![false; width as usize * height as usize],
+            row_counts: vec![0; height as usize],
         }
+    }
+    pub fn width(&self) -> u32 {
+        self.width as u32
+    }
+    pub fn height(&self) -> u32 {
+        self.height as u32
     }
     /// Dense index of a position inside the box.
     pub fn slot(&self, (x, y): Position) -> Option<usize> {
@@ -34,8 +44,16 @@ impl Mask {
         self.slot(p).is_some_and(|i| self.cells[i])
     }
     pub fn set(&mut self, p: Position, inside: bool) {
-        if let Some(i) = self.slot(p) {
+        if let Some(i) = self.slot(p)
+            && self.cells[i] != inside
+        {
             self.cells[i] = inside;
+            let row = &mut self.row_counts[p.1 as usize];
+            if inside {
+                *row += 1;
+            } else {
+                *row -= 1;
+            }
         }
     }
     /// Whether every in-bounds cell is 8-connected to the first one in (x, y) order, the
@@ -74,11 +92,52 @@ impl Mask {
             .flat_map(move |y| (0..self.width).map(move |x| (x, y)))
             .filter(|&p| self.contains(p))
     }
+    /// The `k`-th in-bounds cell in the order of [`Mask::positions`], found row by row.
+    pub fn nth(&self, mut k: usize) -> Option<Position> {
+        for (y, &count) in self.row_counts.iter().enumerate() {
+            if k < count as usize {
+                let row = &self.cells[y * self.width as usize..][..self.width as usize];
+                let x = row.iter().enumerate().filter(|(_, c)| **c).nth(k)?.0;
+                return Some((x as i32, y as i32));
+            }
+            k -= count as usize;
+        }
+        None
+    }
     pub fn len(&self) -> usize {
-        self.cells.iter().filter(|&&c| c).count()
+        self.row_counts.iter().map(|&c| c as usize).sum()
     }
     pub fn is_empty(&self) -> bool {
         self.len() == 0
+    }
+    /// Per slot of the box, how many king moves its cell is from the nearest cell out of
+    /// bounds (the outside of the box included): 0 out of bounds, 1 on the border, and so
+    /// on inward (a breadth-first search from every border cell).
+    pub fn depths(&self) -> Vec<u32> {
+        let mut depth = vec![0; self.cells.len()];
+        let mut frontier: Vec<Position> = self.positions().filter(|&p| self.is_border(p)).collect();
+        for &p in &frontier {
+            depth[self.slot(p).expect("in the box")] = 1;
+        }
+        let mut level = 1;
+        while !frontier.is_empty() {
+            level += 1;
+            let mut next = Vec::new();
+            for (x, y) in frontier {
+                for (dx, dy) in NEIGHBOR_OFFSETS {
+                    let q = (x + dx, y + dy);
+                    if let Some(i) = self.slot(q)
+                        && self.cells[i]
+                        && depth[i] == 0
+                    {
+                        depth[i] = level;
+                        next.push(q);
+                    }
+                }
+            }
+            frontier = next;
+        }
+        depth
     }
     /// An in-bounds cell with an out-of-bounds neighbour.
     pub fn is_border(&self, (x, y): Position) -> bool {
@@ -87,6 +146,22 @@ impl Mask {
                 .iter()
                 .any(|&(dx, dy)| !self.contains((x + dx, y + dy)))
     }
+}
+
+/// The whole `width × height` box, each row's two ends then moved inward by up to `variation`
+/// cells (rows keep at least one cell).
+pub fn rectangle_footprint(rng: &mut impl Rng, width: u32, height: u32, variation: u32) -> Mask {
+    let mut mask = Mask::new(width, height);
+    let (w, v) = (width as i32, variation as u64);
+    for y in 0..height as i32 {
+        let lo = uniform_below(rng, v + 1) as i32;
+        let hi = w - 1 - uniform_below(rng, v + 1) as i32;
+        let (lo, hi) = (lo.min(w - 1), hi.max(0));
+        for x in lo.min(hi)..=lo.max(hi) {
+            mask.set((x, y), true);
+        }
+    }
+    mask
 }
 
 /// A footprint drawn as the thesis describes: one random point on each side of the box,
@@ -234,6 +309,56 @@ mod tests {
             hole(&mut mask, (0, 4), 3),
             0,
             "a border centre removes nothing"
+        );
+    }
+
+    #[test]
+    fn the_nth_cell_and_the_depths_follow_the_mask() {
+        let mut mask = Mask::new(5, 4);
+        for (x, y) in [(1, 0), (3, 0), (0, 2), (1, 2), (2, 2), (4, 3)] {
+            mask.set((x, y), true);
+        }
+        mask.set((3, 0), false);
+        mask.set((3, 0), false);
+        assert_eq!(mask.len(), 5);
+        let all: Vec<_> = mask.positions().collect();
+        assert_eq!(
+            (0..5).map(|k| mask.nth(k).unwrap()).collect::<Vec<_>>(),
+            all
+        );
+        assert_eq!(mask.nth(5), None);
+
+        let mut square = Mask::new(7, 7);
+        for x in 0..7 {
+            for y in 0..7 {
+                square.set((x, y), true);
+            }
+        }
+        let depths = square.depths();
+        assert_eq!(depths[square.slot((0, 3)).unwrap()], 1);
+        assert_eq!(depths[square.slot((2, 5)).unwrap()], 2);
+        assert_eq!(depths[square.slot((3, 3)).unwrap()], 4);
+        square.set((3, 3), false);
+        let depths = square.depths();
+        assert_eq!(depths[square.slot((3, 3)).unwrap()], 0);
+        assert_eq!(depths[square.slot((3, 4)).unwrap()], 1, "beside the hole");
+    }
+
+    #[test]
+    fn a_rectangle_footprint_is_the_box_with_row_ends_moved_inward() {
+        let mut rng = crate::world::rng::seeded(2, crate::world::rng::Stream::Generator);
+        assert_eq!(rectangle_footprint(&mut rng, 6, 4, 0).len(), 24);
+        let mask = rectangle_footprint(&mut rng, 20, 30, 3);
+        for y in 0..30 {
+            let xs: Vec<i32> = mask.positions().filter(|p| p.1 == y).map(|p| p.0).collect();
+            assert!(!xs.is_empty() && xs.windows(2).all(|w| w[1] == w[0] + 1));
+            assert!(xs[0] <= 3 && *xs.last().unwrap() >= 16, "row {y}: {xs:?}");
+        }
+        assert!(mask.len() < 600, "some ends moved");
+        assert_eq!(
+            rectangle_footprint(&mut rng, 1, 3, 5).len(),
+            3,
+            "rows keep a cell"
         );
     }
 }

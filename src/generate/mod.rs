@@ -1,26 +1,42 @@
-//! Environment generation from a spec (SPEC section 7, thesis section 2.1.4): random
-//! footprints with holes, filled by independent or clustered draws, in weighted mixtures that
-//! nest. Pure: a generator and a seeded generator in, an environment out.
+//! Environment generation from a spec (SPEC section 7, thesis section 2.1.4, and
+//! `docs/generator-spec.md`): the thesis's random footprints with holes, filled by independent
+//! or clustered draws, map families laid out as structures (warehouse, building, rows,
+//! linear, coast), in weighted mixtures that nest. Pure: a generator and a seeded generator
+//! in, an environment out.
 
+mod building;
+mod check;
+mod coast;
 mod fill;
 mod footprint;
+mod geometry;
+mod leaf;
+mod linear;
+mod rows;
 mod shuffle;
 pub mod stats;
+mod warehouse;
 
 use rand_chacha::rand_core::Rng;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::world::rng::{uniform_below, unit_float};
-use crate::world::{Environment, Patch};
+use crate::world::rng::unit_float;
+use crate::world::{DetailReq, Position};
 
-pub use footprint::{Mask, chebyshev_ring, hole, random_footprint};
+pub use building::Building;
+pub use check::{MAX_BANDS, MAX_BRANCHES, MAX_HOLES, MAX_ISLAND_RADIUS, MAX_ISLANDS, MAX_SIDE};
+pub use coast::Coast;
+pub use footprint::{Mask, chebyshev_ring, hole, random_footprint, rectangle_footprint};
+pub use geometry::direction;
+pub use leaf::{Holes, MAX_TRIES, Outline, StartRegion, TRY_CELLS, tries};
+pub use linear::Linear;
+pub use rows::Rows;
 pub use shuffle::shuffle;
+pub use warehouse::{Orientation, Warehouse};
 
-/// Redraws a leaf generator makes before it gives up on producing a connected map.
-pub const MAX_TRIES: u32 = 1000;
-/// Largest width or height a spec may ask for.
-pub const MAX_SIDE: u32 = 10_000;
+use check::Fields;
+use leaf::{Leaf, leaf_spec};
 
 /// A distribution of environments (the JSON of SPEC section 7).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -30,72 +46,63 @@ pub enum Generator {
     Bernoulli(Bernoulli),
     /// Close cells in clumps: each cell leans toward its already-filled neighbours.
     Clustered(Clustered),
+    /// Rows of shelf racks (out of bounds) with Close faces, Far aisles and cross-aisles.
+    Warehouse(Warehouse),
+    /// Rooms, corridors and doors; walls out of bounds; Close rooms and Close bands along walls.
+    Building(Building),
+    /// Long thin Close stripes: crop rows, solar-panel rows.
+    Rows(Rows),
+    /// Close bands crossing a Far field: roads, rivers, pipelines.
+    Linear(Linear),
+    /// A large Close region beside a large Far one.
+    Coast(Coast),
     /// One of several generators, picked in proportion to its weight.
     Mixture(Vec<Branch>),
 }
 
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Bernoulli {
-    pub close_probability: f64,
-    pub width: u32,
-    pub height: u32,
-    /// How far each border point may move from the quadrilateral.
-    #[serde(default)]
-    pub border_variation: u32,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub holes: Option<Holes>,
-}
-
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Clustered {
-    pub close_probability: f64,
-    pub neighbor_effect: f64,
-    pub width: u32,
-    pub height: u32,
-    #[serde(default)]
-    pub border_variation: u32,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub holes: Option<Holes>,
-}
-
-/// The footprint part of a leaf generator.
-#[derive(Clone, Copy, Debug)]
-struct Shape<'a> {
-    width: u32,
-    height: u32,
-    border_variation: u32,
-    holes: Option<&'a Holes>,
-}
-
-impl Bernoulli {
-    fn shape(&self) -> Shape<'_> {
-        Shape {
-            width: self.width,
-            height: self.height,
-            border_variation: self.border_variation,
-            holes: self.holes.as_ref(),
-        }
+leaf_spec! {
+    /// Each cell Close with `close_probability`, independently.
+    pub struct Bernoulli (default outline Outline::Quadrilateral) {
+        pub close_probability: f64,
     }
 }
 
-impl Clustered {
-    fn shape(&self) -> Shape<'_> {
-        Shape {
-            width: self.width,
-            height: self.height,
-            border_variation: self.border_variation,
-            holes: self.holes.as_ref(),
-        }
+leaf_spec! {
+    /// Close cells in clumps.
+    pub struct Clustered (default outline Outline::Quadrilateral) {
+        pub close_probability: f64,
+        pub neighbor_effect: f64,
     }
 }
 
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Holes {
-    pub count: u32,
-    pub max_radius: u32,
+impl Leaf for Bernoulli {
+    const KIND: &'static str = "bernoulli";
+    type Plan = ();
+
+    fn check(&self, fields: &Fields) -> Result<(), SpecError> {
+        fields.probability("close_probability", self.close_probability)
+    }
+    fn carve<R: Rng>(&self, _: &mut R, _: &mut Mask) {}
+    fn fill<R: Rng>(&self, rng: &mut R, mask: &Mask, _: ()) -> Vec<(Position, DetailReq)> {
+        fill::bernoulli(rng, mask, self.close_probability)
+    }
+}
+
+impl Leaf for Clustered {
+    const KIND: &'static str = "clustered";
+    type Plan = ();
+
+    fn check(&self, fields: &Fields) -> Result<(), SpecError> {
+        fields.probability("close_probability", self.close_probability)?;
+        if !self.neighbor_effect.is_finite() {
+            return fields.refuse("neighbor_effect", "must be a finite number".into());
+        }
+        Ok(())
+    }
+    fn carve<R: Rng>(&self, _: &mut R, _: &mut Mask) {}
+    fn fill<R: Rng>(&self, rng: &mut R, mask: &Mask, _: ()) -> Vec<(Position, DetailReq)> {
+        fill::clustered(rng, mask, self.close_probability, self.neighbor_effect)
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -115,18 +122,19 @@ pub struct SpecError {
 
 /// A spec that could not produce a valid environment.
 #[derive(Debug, Error, PartialEq)]
-#[error("{path}: no connected map in {MAX_TRIES} tries; lower border_variation or enlarge the map")]
+#[error("{path}: no connected map in {tries} tries; lower border_variation or enlarge the map")]
 pub struct GenerateError {
     pub path: String,
+    pub tries: u32,
 }
 
 /// One generated environment and where in the spec it came from.
 #[derive(Clone, Debug)]
 pub struct Generated {
-    pub env: Environment,
+    pub env: crate::world::Environment,
     /// The branch index taken at each mixture level, outermost first.
     pub branch: Vec<usize>,
-    /// `bernoulli` or `clustered`.
+    /// The leaf's kind: `bernoulli`, `clustered`, `warehouse`, …
     pub kind: &'static str,
 }
 
@@ -161,42 +169,32 @@ impl Generator {
     }
 
     fn validate(&self, at: &str) -> Result<(), SpecError> {
-        let field = |name: &str| {
-            if at.is_empty() {
-                name.to_string()
-            } else {
-                format!("{at}.{name}")
-            }
-        };
-        let bad = |path: String, message: String| Err(SpecError { path, message });
-        let probability = |path: String, p: f64| {
-            if (0.0..=1.0).contains(&p) {
-                Ok(())
-            } else {
-                bad(path, format!("{p} is not a probability (from 0 to 1)"))
-            }
-        };
         match self {
-            Generator::Bernoulli(b) => {
-                let here = field("bernoulli");
-                probability(format!("{here}.close_probability"), b.close_probability)?;
-                b.shape().validate(&here)
-            }
-            Generator::Clustered(c) => {
-                let here = field("clustered");
-                probability(format!("{here}.close_probability"), c.close_probability)?;
-                if !c.neighbor_effect.is_finite() {
-                    return bad(
-                        format!("{here}.neighbor_effect"),
-                        "must be a finite number".into(),
-                    );
-                }
-                c.shape().validate(&here)
-            }
+            Generator::Bernoulli(g) => leaf::validate(g, at),
+            Generator::Clustered(g) => leaf::validate(g, at),
+            Generator::Warehouse(g) => leaf::validate(g, at),
+            Generator::Building(g) => leaf::validate(g, at),
+            Generator::Rows(g) => leaf::validate(g, at),
+            Generator::Linear(g) => leaf::validate(g, at),
+            Generator::Coast(g) => leaf::validate(g, at),
             Generator::Mixture(branches) => {
-                let here = field("mixture");
+                let here = if at.is_empty() {
+                    "mixture".to_string()
+                } else {
+                    format!("{at}.mixture")
+                };
+                let bad = |path: String, message: String| Err(SpecError { path, message });
                 if branches.is_empty() {
                     return bad(here, "a mixture needs at least one branch".into());
+                }
+                if branches.len() > MAX_BRANCHES {
+                    return bad(
+                        here,
+                        format!(
+                            "{} branches are more than the {MAX_BRANCHES} a mixture may have",
+                            branches.len()
+                        ),
+                    );
                 }
                 for (i, b) in branches.iter().enumerate() {
                     if !(b.weight.is_finite() && b.weight >= 0.0) {
@@ -220,7 +218,7 @@ impl Generator {
         let mut branch = Vec::new();
         let mut path = String::new();
         let mut generator = self;
-        loop {
+        let (env, kind) = loop {
             match generator {
                 Generator::Mixture(branches) => {
                     let i = pick_weighted(rng, branches);
@@ -228,29 +226,26 @@ impl Generator {
                     branch.push(i);
                     generator = &branches[i].generator;
                 }
-                Generator::Bernoulli(b) => {
-                    let env = b.shape().draw(rng, &path, "bernoulli", |rng, mask| {
-                        fill::bernoulli(rng, mask, b.close_probability)
-                    })?;
-                    return Ok(Generated {
-                        env,
-                        branch,
-                        kind: "bernoulli",
-                    });
-                }
-                Generator::Clustered(c) => {
-                    let env = c.shape().draw(rng, &path, "clustered", |rng, mask| {
-                        fill::clustered(rng, mask, c.close_probability, c.neighbor_effect)
-                    })?;
-                    return Ok(Generated {
-                        env,
-                        branch,
-                        kind: "clustered",
-                    });
-                }
+                Generator::Bernoulli(g) => break draw(g, rng, &path)?,
+                Generator::Clustered(g) => break draw(g, rng, &path)?,
+                Generator::Warehouse(g) => break draw(g, rng, &path)?,
+                Generator::Building(g) => break draw(g, rng, &path)?,
+                Generator::Rows(g) => break draw(g, rng, &path)?,
+                Generator::Linear(g) => break draw(g, rng, &path)?,
+                Generator::Coast(g) => break draw(g, rng, &path)?,
             }
-        }
+        };
+        Ok(Generated { env, branch, kind })
     }
+}
+
+/// One leaf's environment and its kind.
+fn draw<L: Leaf>(
+    leaf: &L,
+    rng: &mut impl Rng,
+    path: &str,
+) -> Result<(crate::world::Environment, &'static str), GenerateError> {
+    Ok((leaf::draw(leaf, rng, path)?, L::KIND))
 }
 
 /// A branch index drawn in proportion to the weights (not all zero).
@@ -265,48 +260,4 @@ fn pick_weighted(rng: &mut impl Rng, branches: &[Branch]) -> usize {
     }
     // Rounding can leave r just above the last weight: take the last branch that can be drawn.
     branches.iter().rposition(|b| b.weight > 0.0).unwrap_or(0)
-}
-
-impl Shape<'_> {
-    fn validate(&self, at: &str) -> Result<(), SpecError> {
-        for (name, side) in [("width", self.width), ("height", self.height)] {
-            if side == 0 || side > MAX_SIDE {
-                return Err(SpecError {
-                    path: format!("{at}.{name}"),
-                    message: format!("{side} is not a side length (from 1 to {MAX_SIDE})"),
-                });
-            }
-        }
-        Ok(())
-    }
-
-    /// Draws footprints (with holes) until one is connected, then fills it.
-    fn draw<R: Rng>(
-        &self,
-        rng: &mut R,
-        path: &str,
-        kind: &str,
-        fill: impl Fn(&mut R, &Mask) -> Vec<((i32, i32), crate::world::DetailReq)>,
-    ) -> Result<Environment, GenerateError> {
-        for _ in 0..MAX_TRIES {
-            let mut mask = random_footprint(rng, self.width, self.height, self.border_variation);
-            if let Some(holes) = self.holes {
-                for _ in 0..holes.count {
-                    let cells: Vec<_> = mask.positions().collect();
-                    let centre = cells[uniform_below(rng, cells.len() as u64) as usize];
-                    hole(&mut mask, centre, holes.max_radius);
-                }
-            }
-            if !mask.is_connected() {
-                continue;
-            }
-            let patches = fill(rng, &mask).into_iter().map(|(p, d)| (p, Patch(d)));
-            if let Ok(env) = Environment::from_patches(patches) {
-                return Ok(env);
-            }
-        }
-        Err(GenerateError {
-            path: format!("{path}{kind}"),
-        })
-    }
 }

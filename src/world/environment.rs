@@ -3,6 +3,7 @@
 
 use std::sync::Arc;
 
+use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 /// A ground cell `(x, y)`: x grows East, y grows North.
@@ -26,8 +27,10 @@ pub fn block_around((x, y): Position) -> impl Iterator<Item = Position> {
     (-1..=1).flat_map(move |dy| (-1..=1).map(move |dx| (x + dx, y + dy)))
 }
 
-/// How closely a cell must be seen before it counts as covered.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+/// How closely a cell must be seen before it counts as covered (`"close"` or `"far"` in a
+/// generator spec).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum DetailReq {
     /// Must be seen from Low altitude (`H`, "high scrutiny", in `.env` files).
     Close,

@@ -11,6 +11,7 @@ mod datasets;
 mod export;
 mod external_policy;
 mod generate;
+mod generate_kinds;
 mod online_policy;
 mod policies;
 mod properties;
