@@ -20,6 +20,7 @@ mod render_speed;
 mod replays;
 mod rules;
 mod spanning_tree_policies;
+mod suite;
 mod sweep_policies;
 mod thesis_figures;
 mod window;
