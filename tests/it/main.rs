@@ -10,6 +10,7 @@ mod common;
 mod datasets;
 mod export;
 mod external_policy;
+mod families;
 mod generate;
 mod generate_kinds;
 mod online_policy;
@@ -19,6 +20,8 @@ mod render;
 mod render_speed;
 mod replays;
 mod rules;
+#[cfg(unix)]
+mod scaling;
 mod spanning_tree_policies;
 mod suite;
 mod sweep_policies;
