@@ -13,7 +13,7 @@ use crate::world::{DetailReq, Position};
 use super::SpecError;
 use super::check::{Fields, MAX_SIDE};
 use super::footprint::Mask;
-use super::leaf::{Leaf, Outline, cells_of, hundredths, int, leaf_spec};
+use super::leaf::{Leaf, Outline, cells_from_flags, hundredths, int, leaf_spec};
 
 leaf_spec! {
     /// Rooms, corridors and doors.
@@ -303,13 +303,7 @@ impl Leaf for Building {
                 }
             }
         }
-        cells_of(mask, |p| {
-            if close[mask.slot(p).expect("in the box")] {
-                DetailReq::Close
-            } else {
-                DetailReq::Far
-            }
-        })
+        cells_from_flags(mask, &close)
     }
 
     fn noise(&self) -> f64 {

@@ -10,7 +10,7 @@ use super::SpecError;
 use super::check::{Fields, MAX_ISLAND_RADIUS, MAX_ISLANDS};
 use super::footprint::Mask;
 use super::geometry::{Frame, Profile, half_diagonal, jittered};
-use super::leaf::{Leaf, Outline, cells_of, hundredths, int, leaf_spec};
+use super::leaf::{Leaf, Outline, cells_from_flags, hundredths, int, leaf_spec};
 
 leaf_spec! {
     /// Close land beside a Far sea (or the other way round).
@@ -82,13 +82,7 @@ impl Leaf for Coast {
             close[mask.slot(cells[i]).expect("in the box")] = true;
         }
         self.drop_islands(rng, mask, &mut close);
-        cells_of(mask, |p| {
-            if close[mask.slot(p).expect("in the box")] {
-                DetailReq::Close
-            } else {
-                DetailReq::Far
-            }
-        })
+        cells_from_flags(mask, &close)
     }
 
     fn noise(&self) -> f64 {

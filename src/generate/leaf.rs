@@ -246,6 +246,17 @@ pub(super) fn cells_of(
     mask.positions().map(|p| (p, detail(p))).collect()
 }
 
+/// The in-bounds cells in order, Close where `close` (one flag per slot of the box) is set.
+pub(super) fn cells_from_flags(mask: &Mask, close: &[bool]) -> Vec<(Position, DetailReq)> {
+    cells_of(mask, |p| {
+        if close[mask.slot(p).expect("in the box")] {
+            DetailReq::Close
+        } else {
+            DetailReq::Far
+        }
+    })
+}
+
 /// Flips each cell's detail requirement with probability `noise` (clutter in an aisle, a
 /// gap in a crop row), one draw per cell in order.
 fn add_noise(rng: &mut impl Rng, cells: &mut [(Position, DetailReq)], noise: f64) {

@@ -11,7 +11,7 @@ use crate::world::{DetailReq, Position};
 use super::SpecError;
 use super::check::{Fields, MAX_SIDE};
 use super::footprint::Mask;
-use super::leaf::{Leaf, Outline, cells_of, hundredths, int, leaf_spec};
+use super::leaf::{Leaf, Outline, cells_from_flags, hundredths, int, leaf_spec};
 
 /// Which way the racks run.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -177,14 +177,7 @@ impl Leaf for Warehouse {
                 }
             }
         }
-        cells_of(mask, |p| {
-            let i = mask.slot(p).expect("in the box");
-            if close[i] {
-                DetailReq::Close
-            } else {
-                DetailReq::Far
-            }
-        })
+        cells_from_flags(mask, &close)
     }
 
     fn noise(&self) -> f64 {
