@@ -1,4 +1,4 @@
-//! One scenario's result, shaped like a batch result line (SPEC section 8), and the JSON Lines
+//! One scenario's result, shaped like a batch result line (docs/result-line.md), and the JSON Lines
 //! files that hold them: read back (for `--resume` and `summarize`) and appended to, one whole
 //! line at a time.
 
@@ -9,7 +9,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::policy::PolicyParams;
+use crate::world::PolicyParams;
 use crate::world::Time;
 
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]

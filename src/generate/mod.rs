@@ -1,8 +1,8 @@
-//! Environment generation from a spec (SPEC section 7, thesis section 2.1.4, and
-//! `docs/generator-spec.md`): the thesis's random footprints with holes, filled by independent
-//! or clustered draws, map families laid out as structures (warehouse, building, rows,
-//! linear, coast), in weighted mixtures that nest. Pure: a generator and a seeded generator
-//! in, an environment out.
+//! Environment generation from a spec (docs/generator-spec.md, thesis section 2.1.4): the
+//! thesis's random footprints with holes, filled by independent or clustered draws; map
+//! families laid out as structures (warehouse, building, rows, linear, coast); weighted
+//! mixtures of them that nest. Pure: a generator and a seeded generator in, an environment
+//! out.
 
 mod building;
 mod check;
@@ -38,7 +38,7 @@ pub use warehouse::{Orientation, Warehouse};
 use check::Fields;
 use leaf::{Leaf, leaf_spec};
 
-/// A distribution of environments (the JSON of SPEC section 7).
+/// A distribution of environments (the JSON of docs/generator-spec.md).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum Generator {

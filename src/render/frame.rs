@@ -6,7 +6,7 @@
 
 use std::sync::Arc;
 
-use crate::policy::Annotation;
+use crate::world::Annotation;
 use crate::world::{
     Action, Altitude, DetailReq, Drone, DronePosition, DroneStatus, Environment, EnvironmentInfo,
     Failure, PatchInfo, Time, WorldState,
@@ -37,7 +37,8 @@ pub struct Frame {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DroneFrame {
     pub drone: Drone,
-    /// As the rules give it: while acting, the drone is at its origin (SPEC section 2).
+    /// As the rules give it: while acting, the drone is at its origin (docs/rules.md, *Drones
+    /// and actions*).
     pub status: DroneStatus,
 }
 
