@@ -31,6 +31,12 @@ DROPOUT = 0.0005
 # (random draws from its seed, but never finishes), so one seed says it all.
 DROPOUT_SEEDS = "0..8"
 POLICIES = ["random", "lsp", "hsfp", "stc", "mstc", "mfc", "online", "adaptive"]
+# The benchmark suite of map families (scripts/make_suite.sh), and the policies issue 14
+# compares on it: online against each baseline.
+SUITE = "environments/suite"
+BASELINES = ["lsp", "hsfp", "stc", "mstc", "mfc"]
+# Lsp with one drone takes over a million steps on the largest suite maps.
+SUITE_TIME_LIMIT = 5_000_000
 DRONES = [1, 3, 8]
 README_TABLE = "policies"
 
@@ -58,14 +64,17 @@ class Context:
         return done.stdout
 
     def batch(self, maps, policy, drones, dropout=0.0, seeds="0..1", params=(),
-              persistent=False, replays=False):
+              persistent=False, replays=False, time_limit=None):
         """The result lines (dicts) of one batch, run once per distinct setting."""
         key = (maps, policy, drones, dropout, seeds, tuple(params), persistent, replays)
+        key += (time_limit,) if time_limit else ()
         if key not in self.batches:
             name = f"batch-{len(self.batches)}"
             out = os.path.join(self.work, name + ".jsonl")
             args = ["batch", maps, "--policy", policy, "--drones", drones,
                     "--dropout", dropout, "--seeds", seeds, "--out", out]
+            if time_limit:
+                args += ["--time-limit", time_limit]
             for p in params:
                 args += ["--param", p]
             if persistent:
@@ -342,6 +351,57 @@ def replay_sizes(ctx):
             + table(["policy", "replay", "with annotations"], rows))
 
 
+def map_families(ctx):
+    """Every policy on each family of the benchmark suite; online against the best baseline."""
+    families = sorted(os.listdir(os.path.join(ROOT, SUITE)))
+    policies = ["online"] + BASELINES
+
+    def lines(family, policy, n):
+        if family == "nominal":
+            return ctx.nominal(policy, n)
+        return ctx.batch(f"{SUITE}/{family}", policy, n, time_limit=SUITE_TIME_LIMIT)
+
+    tables = []
+    for family in families + ["nominal"]:
+        rows = [[f"`{p}`"] + [cell(lines(family, p, n)) for n in DRONES] for p in policies]
+        maps = len(valid(lines(family, "online", DRONES[0])))
+        tables.append(f"### {family} ({maps} maps)\n\n"
+                      + table(["policy"] + [f"{n} drone{'s' if n > 1 else ''}" for n in DRONES],
+                              rows))
+    worst = []
+    for n in [3, 8]:
+        ratios = []
+        for family in families + ["nominal"]:
+            by_map = {}
+            for p in policies:
+                for l in completed(lines(family, p, n)):
+                    by_map.setdefault(l["env"], {})[p] = l["time"]
+            for env, times in by_map.items():
+                best = min(((times[p], p) for p in BASELINES if p in times), default=None)
+                if best is None:
+                    continue  # no baseline completed: nothing to compare with
+                online = times.get("online")
+                ratio = online / best[0] if online else float("inf")
+                ratios.append((ratio, env, online, best))
+        ratios.sort(reverse=True)
+        behind = sum(1 for r in ratios if r[0] > 1.05)
+        rows = [[f"`{env}`", online or "incomplete", f"{p} {t}", f"{ratio:.3f}"]
+                for ratio, env, online, (t, p) in ratios[:10]]
+        worst.append(f"{n} drones: online takes over 1.05 × the best baseline on {behind} of "
+                     f"{len(ratios)} maps; the ten worst:\n\n"
+                     + table(["map", "online", "best baseline", "online / best"], rows))
+    return ("## Map families\n\n"
+            f"Every family of the benchmark suite (`{SUITE}/FAMILY/`, made by "
+            "`scripts/make_suite.sh` from `environments/specs/suite/`) and the nominal maps, no "
+            f"dropout, seed 0, `oprc batch {SUITE}/FAMILY --policy P --drones N --time-limit "
+            f"{SUITE_TIME_LIMIT}`. Each cell: mean coverage time over the completed scenarios, "
+            "and in brackets the mean of coverage time / lower bound. Then, with 3 and 8 drones, "
+            "the maps where `online` is furthest behind the best of `lsp`, `hsfp`, `stc`, `mstc` "
+            "and `mfc` (issue 14 asks for at most 1.05 ×; the ignored test "
+            "`families::online_is_never_behind_a_baseline` checks it).\n\n"
+            + "\n".join(tables) + "\n" + "\n".join(worst))
+
+
 def readme_block(name):
     """The commands of the README's block tagged `sh NAME`, without comments."""
     with open(os.path.join(ROOT, "README.md")) as f:
@@ -413,7 +473,7 @@ def picture(ctx):
 
 SECTIONS = [thesis_figures, nominal_maps, spanning_tree_at_high, lower_bound, dropout_reference,
             high_scan_headroom, adaptive_learning, external_policy_speed, replay_sizes,
-            quick_start, picture]
+            map_families, quick_start, picture]
 
 
 def machine():

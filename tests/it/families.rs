@@ -1,6 +1,8 @@
 //! Issue 14's check of `online` on every map family, ignored because it runs six policies
-//! over 317 maps twice (the suite's and the nominal ones; see its figures in docs/results.md
-//! for how long it takes). Run it in release mode and read what it prints:
+//! over 317 maps (the suite's and the nominal ones) with 3 and 8 drones, which takes long in
+//! release mode while `online`'s planning grows faster than the map; the map-family section of
+//! `docs/results.md` reports the same scenarios. Run it in release mode and read what it
+//! prints:
 //!
 //!     cargo test --release --test it families:: -- --ignored --nocapture
 //!
