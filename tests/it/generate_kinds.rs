@@ -559,3 +559,29 @@ fn mixtures_of_the_new_kinds_name_the_kind_of_each_map() {
     }
     assert_eq!(kinds.len(), 3);
 }
+
+/// The example spec of docs/generator-spec.md parses and draws every structured kind.
+#[test]
+fn the_kinds_example_of_the_spec_doc_draws_every_structured_kind() {
+    let doc = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/docs/generator-spec.md"
+    ))
+    .unwrap();
+    let start = doc
+        .find("```json kinds-example\n")
+        .expect("the example block")
+        + 22;
+    let text = &doc[start..start + doc[start..].find("```").unwrap()];
+    let generator = spec(text);
+    let kinds: HashSet<&str> = (0..60)
+        .map(|i| {
+            generator
+                .generate(&mut seeded_item(0, Stream::Generator, i))
+                .unwrap()
+                .kind
+        })
+        .collect();
+    let expected: HashSet<&str> = ["warehouse", "building", "rows", "linear", "coast"].into();
+    assert_eq!(kinds, expected);
+}
