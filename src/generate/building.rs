@@ -143,12 +143,13 @@ impl Building {
 
     /// Every pair of rooms facing each other across a wall, with the span they share.
     fn facings(&self, rooms: &[Room], width: i32, height: i32) -> Vec<Facing> {
-        const NONE: usize = usize::MAX;
+        // Room indices as u32: the grid is as large as the map.
+        const NONE: u32 = u32::MAX;
         let mut owner = vec![NONE; (width * height) as usize];
         for (i, r) in rooms.iter().enumerate() {
             for y in r.y0..r.y1 {
                 for x in r.x0..r.x1 {
-                    owner[(y * width + x) as usize] = i;
+                    owner[(y * width + x) as usize] = i as u32;
                 }
             }
         }
@@ -157,6 +158,7 @@ impl Building {
             ((0..width).contains(&x) && (0..height).contains(&y))
                 .then(|| owner[(y * width + x) as usize])
                 .filter(|&o| o != NONE)
+                .map(|o| o as usize)
         };
         let mut facings = Vec::new();
         for (i, r) in rooms.iter().enumerate() {

@@ -75,8 +75,14 @@ impl Leaf for Coast {
             })
             .collect();
         let mut order: Vec<usize> = (0..cells.len()).collect();
-        order.sort_by(|&a, &b| inland[a].total_cmp(&inland[b]).then(a.cmp(&b)));
         let sea = cells.len() - (self.close_fraction * cells.len() as f64).round() as usize;
+        if sea < order.len() {
+            // A total order (no two cells equal), so the split is the same whatever the
+            // selection does inside.
+            order.select_nth_unstable_by(sea, |&a, &b| {
+                inland[a].total_cmp(&inland[b]).then(a.cmp(&b))
+            });
+        }
         let mut close = vec![false; mask.area()];
         for &i in &order[sea..] {
             close[mask.slot(cells[i]).expect("in the box")] = true;

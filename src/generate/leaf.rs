@@ -12,7 +12,7 @@ use super::{GenerateError, SpecError};
 use crate::world::rng::{Bernoulli, uniform_below};
 
 /// Redraws a leaf generator makes before it gives up on producing a connected map (fewer on
-/// maps over [`TRY_CELLS`]` / MAX_TRIES` cells, see [`tries`]).
+/// large maps, see [`tries`]).
 pub const MAX_TRIES: u32 = 1000;
 /// Cells a leaf may draw over all its tries together before giving up.
 pub const TRY_CELLS: u64 = 100_000_000;
