@@ -130,7 +130,10 @@ fn replay_example_verifies_and_is_what_its_command_writes() {
     let failures: Vec<_> = replay.failures.iter().map(|f| (f.t, f.drone.0)).collect();
     assert_eq!(failures, [(12, 2)], "drone 2 fails at t = 12");
     // The script policy is fixed by the rules, so the command shown records this very file.
-    assert_eq!(oprc::policy::rerun(&replay).unwrap().to_json(), replay.to_json());
+    assert_eq!(
+        oprc::policy::rerun(&replay).unwrap().to_json(),
+        replay.to_json()
+    );
 }
 
 #[test]

@@ -6,10 +6,11 @@
 //! 1024×1024, covered by 100 drones up to 512 and by 1 000 at 1024; one-row strips; and
 //! runs with `--time-limit 1`, which should not pay for planning the whole map. Each run is
 //! an `oprc run` child process, measured by `wait4` (CPU time, user + system, and peak RSS)
-//! and killed after [`CAP`] so that none can hang the test. `oprc bound` on the same map is
-//! measured too: `run` computes the lower bound for its result line, so that part of its
-//! CPU time is not the policy's. Nothing is asserted: the figures are for reading, and
-//! timed assertions do not belong in tests.
+//! and killed past [`CPU_CAP_SECONDS`] of CPU or [`WALL_CAP`], so that none can hang the
+//! test. `oprc bound` on the same map is measured too: `run` computes the lower bound for its
+//! result line, so that part of its CPU time is not the policy's. `OPRC_SCALING=512` runs
+//! only the cases whose name holds that text. Nothing is asserted: the figures are for
+//! reading, and timed assertions do not belong in tests.
 
 use std::path::Path;
 use std::process::{Command, Stdio};
@@ -19,8 +20,12 @@ use oprc::formats::env_file;
 use oprc::generate::Generator;
 use oprc::world::rng::{Stream, seeded_item};
 
-/// Longest a single measured run may take (wall time) before it is killed.
-const CAP: Duration = Duration::from_secs(900);
+/// CPU time a single measured run may use before it is killed (read from `/proc` where there
+/// is one; elsewhere the wall-time cap alone holds).
+const CPU_CAP_SECONDS: f64 = 600.0;
+/// Wall time a single measured run may take before it is killed, whatever its CPU time: on a
+/// shared machine a run gets a fraction of a core.
+const WALL_CAP: Duration = Duration::from_secs(3600);
 
 /// What one child process cost.
 struct Cost {
@@ -29,6 +34,17 @@ struct Cost {
     /// Killed at the cap.
     killed: bool,
     stdout: String,
+}
+
+/// CPU seconds (user + system) a running process has used so far, from `/proc/PID/stat`.
+fn cpu_so_far(pid: libc::pid_t) -> Option<f64> {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
+    // Fields after the command name, which is in brackets and may hold spaces.
+    let fields: Vec<&str> = stat[stat.rfind(')')? + 2..].split(' ').collect();
+    let ticks: f64 = fields.get(11)?.parse::<f64>().ok()? + fields.get(12)?.parse::<f64>().ok()?;
+    // SAFETY: sysconf has no preconditions.
+    let per_second = unsafe { libc::sysconf(libc::_SC_CLK_TCK) } as f64;
+    Some(ticks / per_second)
 }
 
 /// Runs `oprc ARGS`, waiting with `wait4` for its resource usage.
@@ -57,7 +73,8 @@ fn measure(args: &[&str]) -> Cost {
             break usage;
         }
         assert!(waited == 0, "wait4 failed");
-        if started.elapsed() > CAP && !killed {
+        let over_cpu = cpu_so_far(pid).is_some_and(|cpu| cpu > CPU_CAP_SECONDS);
+        if (over_cpu || started.elapsed() > WALL_CAP) && !killed {
             unsafe { libc::kill(pid, libc::SIGKILL) };
             killed = true;
         }
@@ -118,7 +135,8 @@ fn online_planning_cpu_time_per_cell() {
     );
     println!("|---|---:|---:|---|---:|---:|---:|---:|---|");
     let mut cpu_of = std::collections::BTreeMap::new();
-    for (name, spec, drones, time_limit) in &cases {
+    let only = std::env::var("OPRC_SCALING").unwrap_or_default();
+    for (name, spec, drones, time_limit) in cases.iter().filter(|c| c.0.contains(&only)) {
         let (path, cells) = write_map(dir.path(), &name.replace(['×', ' '], "-"), spec);
         let drones_arg = drones.to_string();
         let limit = time_limit.map_or("1000000000".to_string(), |t| t.to_string());
@@ -135,7 +153,7 @@ fn online_planning_cpu_time_per_cell() {
         ]);
         let bound = measure(&["bound", &path, "--drones", &drones_arg]);
         let result = if run.killed {
-            format!("killed after {} s", CAP.as_secs())
+            format!("killed at {:.0} s of CPU", run.cpu_seconds)
         } else {
             match serde_json::from_str::<serde_json::Value>(run.stdout.trim()) {
                 Ok(line) => format!(
