@@ -107,6 +107,16 @@ impl TourFollower {
         self
     }
 
+    /// Estimated steps the live drones' tours still take, summed over the drones.
+    pub(crate) fn time_left(&self) -> Time {
+        self.crew
+            .members
+            .iter()
+            .filter(|m| m.operational)
+            .map(|m| m.share.queue_time())
+            .sum()
+    }
+
     /// The tree edges (when known), then each operational drone's remaining tour (targets
     /// already covered but not yet dropped included: they are dropped when the drone next
     /// waits), from where the drone was last seen when that is beside the first target. A

@@ -262,6 +262,30 @@ fn online_changes_course_when_the_first_cells_contradict_the_start() {
     );
 }
 
+/// A coast whose start lies on its Close side: the cells round the start say dense and the
+/// tree begins, but as the cells known double the judgement is taken up again on all of them,
+/// and the wide Far side, seen by the drones whose tree segments lie there, turns the team to
+/// the lanes: well under the tree alone (`mstc`), which sweeps the Far side Low too.
+#[test]
+fn online_turns_to_the_lanes_when_a_close_start_proves_a_coast() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("environments/suite/coast/sparse-close-start/map-0000.env");
+    let env = load(&path);
+    let start = env
+        .patch(env.footprint().default_start())
+        .map(|p| p.detail());
+    assert_eq!(start, Some(DetailReq::Close));
+    let online = run(&env, &config(3));
+    let tree = run_policy(&env, &config(3), PolicySpec::named("mstc"));
+    assert!(online.completed && tree.completed);
+    assert!(
+        10 * online.time < 8 * tree.time,
+        "{} against {}",
+        online.time,
+        tree.time
+    );
+}
+
 /// On a clustered map (testMixed44: 59 Close cells of 892 in small groups far apart),
 /// covering lone groups on the spot saves most of the tour's travel (`isolated_percent` 0
 /// turns only the groups off: single cells the tour would detour for are still covered).

@@ -15,11 +15,11 @@ use crate::world::{
 
 use super::OnlineParams;
 use super::ground::Ground;
-use super::rows::Row;
+use super::rows::{Row, jump};
 use super::strategy::Strategy;
 use super::team_tours;
 use super::territory::territories;
-use super::work::{Ctx, Work};
+use super::work::{CLOSE_COST, Ctx, LOW_CELL_COST, Work};
 
 /// How `online`'s drones fly: at their altitude, changing it over the goal (a High drone
 /// keeps revealing cells on the way; a Low one covers the cells beneath it, where at High it
@@ -84,6 +84,55 @@ impl Lanes {
             member.operational = find_drone(view.ensemble, member.drone).is_some();
         }
         lanes
+    }
+
+    /// Estimated steps the lanes still take, summed over the live drones, if a `density`
+    /// share of the cells not yet seen is Close: the flight to and the [`jump`]s between the
+    /// rows that still have a cell not covered, and per such row the cheaper of a High move
+    /// with [`CLOSE_COST`] per Close cell expected in it (classified, and the share of the
+    /// unseen ones) and a Low move per cell left; [`CLOSE_COST`] per Close cell already in a
+    /// drone's list. A footprint that walls cut into short, clipped rows asks for more per
+    /// cell.
+    pub(super) fn time_left(&self, view: &WorldView<'_>, density: f64) -> u64 {
+        let info = view.info;
+        let mut steps = 0;
+        let mut cost = 0.0;
+        for member in self.crew.members.iter().filter(|m| m.operational) {
+            let work = &member.share;
+            let at = find_drone(view.ensemble, member.drone)
+                .map(|i| view.ensemble[i].1.position().ground);
+            let mut last: Option<&Row> = None;
+            cost += (CLOSE_COST * work.close.len() as u64) as f64;
+            let open = work
+                .current
+                .map(|(r, _)| r)
+                .into_iter()
+                .chain(work.rows.iter().copied());
+            for row in open.map(|r| &self.rows[r]) {
+                let (mut classified, mut unseen) = (0u32, 0u32);
+                for &c in &row.cells {
+                    match info.get(c) {
+                        Some(PatchInfo::Classified(_)) => classified += 1,
+                        Some(PatchInfo::Unseen) => unseen += 1,
+                        _ => {}
+                    }
+                }
+                if classified + unseen == 0 {
+                    continue;
+                }
+                steps += match last {
+                    Some(last) => jump(last, row),
+                    None => at.map_or(0, |a| octile(a, row.anchor())),
+                };
+                // Scanned High, then toured; or swept Low, as the strategy picks per row.
+                let expected = f64::from(classified) + density * f64::from(unseen);
+                let high = octile((0, 0), row.along) as f64 + CLOSE_COST as f64 * expected;
+                let low = (LOW_CELL_COST * u64::from(classified + unseen)) as f64;
+                cost += high.min(low);
+                last = Some(row);
+            }
+        }
+        steps + cost as u64
     }
 
     /// The commands for the waiting drones, after handing over the work of drones that

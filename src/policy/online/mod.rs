@@ -5,7 +5,12 @@
 //!   every cell needs its Low visit anyway, no lane layout beats it. Until that is judged a
 //!   Close start sweeps the tree, and a Far one the lanes until the cells known (a High
 //!   view's worth at least) are `dense_percent` % Close; the tree is then planned from where
-//!   the drones are, without the cells already covered. The judgement can turn either way.
+//!   the drones are, without the cells already covered. The judgement can turn either way,
+//!   and is taken up again each time the cells known have doubled ([`dense::Review`]): the
+//!   cells round the start need not be like the rest of the map. A review compares what the
+//!   plans would still take, from the Close share of the cells learned since the last one:
+//!   the tree's tours left against the lanes' estimate ([`lanes::Lanes::time_left`]); the
+//!   lanes hand over to a fresh tree only where those cells are also `dense_percent` % Close.
 //! - Otherwise the footprint is cut into lanes walked boustrophedon-wise and chained across
 //!   gaps by ground travel ([`ground`]: a notch in a ragged border is flown around): diagonal
 //!   ones (a diagonal High step sees five new cells) unless cardinal 3-wide ones are clearly
@@ -80,6 +85,9 @@ use super::{Annotation, NamedPolicy, PersistentPolicy, Policy, PolicyContext, Po
 use lanes::Lanes;
 use strategy::Strategy;
 
+/// Steps a spanning-tree sweep takes per cell: a Low move.
+const TREE_CELL_COST: u64 = 10;
+
 crate::policy_params! {
     /// The tunable parameters of [`OnlinePolicy`] (the `--param` names).
     #[derive(Copy)]
@@ -119,6 +127,8 @@ pub struct OnlinePolicy {
     /// tree and a Far one the lanes, until the cells known look dense
     /// ([`dense::looks_dense_so_far`]).
     judged: bool,
+    /// When a settled judgement is next taken up again ([`dense::Review`]).
+    review: Option<dense::Review>,
 }
 
 impl OnlinePolicy {
@@ -133,6 +143,7 @@ impl OnlinePolicy {
             plan: None,
             tree: None,
             judged: false,
+            review: None,
         }
     }
 
@@ -151,9 +162,14 @@ impl Policy for OnlinePolicy {
         let params = self.params;
         let first = self.plan.is_none();
         let plan = self.plan.get_or_insert_with(|| Lanes::new(view, &params));
+        let drones = view.ensemble.len();
+        let mut plant = false;
         if !self.judged {
             let dense = dense::looks_dense(view.info, params.dense_sample, params.dense_percent);
             self.judged = dense.is_some();
+            if self.judged {
+                self.review = Some(dense::Review::new(view.info, view.time, drones));
+            }
             let close_start = first
                 && params.dense_percent <= 100
                 && matches!(view.info.get(plan.start),
@@ -164,14 +180,32 @@ impl Policy for OnlinePolicy {
                 dense.is_none() && dense::looks_dense_so_far(view.info, params.dense_percent);
             if dense == Some(false) {
                 self.tree = None;
-            } else if self.tree.is_none() && (dense == Some(true) || close_start || look) {
-                let drones: Vec<(Drone, DronePosition)> = view
-                    .ensemble
-                    .iter()
-                    .map(|&(d, s)| (d, s.position()))
-                    .collect();
-                self.tree = Some(low_sweep_from(view.info, plan.start, &drones));
+            } else {
+                plant = dense == Some(true) || close_start || look;
             }
+        } else if let Some(review) = &mut self.review
+            && let Some(sample) = review.due(view.info, view.time, drones, params.dense_percent)
+        {
+            // The plan estimated to take less from here on: the tree's tours left are known
+            // to the step, a fresh tree takes a Low move per cell not covered, the lanes'
+            // cost is estimated from the cells learned last.
+            let lanes = plan.time_left(view, sample.recent);
+            match &self.tree {
+                Some(tree) if lanes < tree.time_left() => self.tree = None,
+                None => {
+                    plant = 100.0 * sample.recent >= f64::from(params.dense_percent)
+                        && TREE_CELL_COST * sample.uncovered < lanes
+                }
+                Some(_) => {}
+            }
+        }
+        if plant && self.tree.is_none() {
+            let drones: Vec<(Drone, DronePosition)> = view
+                .ensemble
+                .iter()
+                .map(|&(d, s)| (d, s.position()))
+                .collect();
+            self.tree = Some(low_sweep_from(view.info, plan.start, &drones));
         }
         if let Some(tree) = &mut self.tree {
             return tree.next_move(view);
@@ -223,5 +257,6 @@ impl PersistentPolicy for OnlinePolicy {
         self.plan = None;
         self.tree = None;
         self.judged = false;
+        self.review = None;
     }
 }

@@ -21,7 +21,7 @@ use super::strategy::{DensityWindow, Mode};
 pub(super) const CLOSE_COST: u64 = 15;
 
 /// Steps per cell of a row swept Low.
-const LOW_CELL_COST: u64 = 10;
+pub(super) const LOW_CELL_COST: u64 = 10;
 
 /// One drone's work, and what it learned. Kept after the drone fails, so its unfinished work
 /// can be taken over.
