@@ -4,6 +4,8 @@
     python3 scripts/results.py              # build the release binary, run everything
     python3 scripts/results.py --list       # the sections
     python3 scripts/results.py --only NAME  # print one section instead of writing the file
+    python3 scripts/results.py --only map_families --families rows/small,nominal
+                                            # the map families section on some folders only
 
 It builds (or reuses) target/release/oprc, runs the batches in a temporary folder, writes
 docs/results.md, the figure column of the README's policies table and the README's picture
@@ -44,8 +46,11 @@ README_TABLE = "policies"
 class Context:
     """The binary, a scratch folder and cached batches."""
 
-    def __init__(self, work):
+    def __init__(self, work, families=None):
         self.work = work
+        # The suite folders (families, or FAMILY/SIZE) and `nominal` the map families section
+        # covers; None: every family and the nominal maps.
+        self.families = families
         self.oprc_path = os.path.join(ROOT, "target", "release", "oprc")
         self.batches = {}
         self.replay_folders = {}
@@ -353,7 +358,9 @@ def replay_sizes(ctx):
 
 def map_families(ctx):
     """Every policy on each family of the benchmark suite; online against the best baseline."""
-    families = sorted(os.listdir(os.path.join(ROOT, SUITE)))
+    families = sorted(os.listdir(os.path.join(ROOT, SUITE))) + ["nominal"]
+    if ctx.families is not None:
+        families = ctx.families
     policies = ["online"] + BASELINES
 
     def lines(family, policy, n):
@@ -362,7 +369,7 @@ def map_families(ctx):
         return ctx.batch(f"{SUITE}/{family}", policy, n, time_limit=SUITE_TIME_LIMIT)
 
     tables = []
-    for family in families + ["nominal"]:
+    for family in families:
         rows = [[f"`{p}`"] + [cell(lines(family, p, n)) for n in DRONES] for p in policies]
         maps = len(valid(lines(family, "online", DRONES[0])))
         tables.append(f"### {family} ({maps} maps)\n\n"
@@ -371,7 +378,7 @@ def map_families(ctx):
     worst = []
     for n in [3, 8]:
         ratios = []
-        for family in families + ["nominal"]:
+        for family in families:
             by_map = {}
             for p in policies:
                 for l in completed(lines(family, p, n)):
@@ -525,7 +532,18 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--list", action="store_true", help="list the sections")
     parser.add_argument("--only", metavar="NAME", help="print one section to stdout")
+    parser.add_argument("--families", metavar="LIST",
+                        help="the map families section on these comma-separated folders of "
+                             f"{SUITE} (FAMILY or FAMILY/SIZE) and `nominal` only; with --only")
     args = parser.parse_args()
+    families = None
+    if args.families is not None:
+        if not args.only:
+            sys.exit("--families needs --only (a partial section must not go into docs/results.md)")
+        families = [f for f in args.families.split(",") if f]
+        for f in families:
+            if f != "nominal" and not os.path.isdir(os.path.join(ROOT, SUITE, f)):
+                sys.exit(f"no folder {SUITE}/{f} (--families takes FAMILY or FAMILY/SIZE, or nominal)")
     if args.list:
         for section in SECTIONS:
             print(f"{section.__name__:24} {section.__doc__}")
@@ -536,7 +554,7 @@ def main():
     subprocess.run(["cargo", "build", "--release", "--quiet"], cwd=ROOT, check=True)
     started, cpu_before, load = time.monotonic(), os.times(), os.getloadavg()[0]
     with tempfile.TemporaryDirectory(prefix="oprc-results-") as work:
-        ctx = Context(work)
+        ctx = Context(work, families)
         parts = []
         for section in chosen:
             clock = time.monotonic()
