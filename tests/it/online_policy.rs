@@ -286,6 +286,26 @@ fn online_turns_to_the_lanes_when_a_close_start_proves_a_coast() {
     );
 }
 
+/// A building (walls out of bounds, 37 % Close, a Far start): too sparse for the first
+/// judgement, but its walls cut the lanes into short rows and long jumps, and once the cells
+/// known have doubled a few times the review finds a spanning tree of the cells left clearly
+/// cheaper than the lanes' estimate and turns to it: well under the lanes alone.
+#[test]
+fn online_turns_to_the_tree_where_walls_cut_the_lanes_short() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("environments/suite/building/small/map-0003.env");
+    let env = load(&path);
+    let online = run(&env, &config(3));
+    let lanes = run_policy(&env, &config(3), lanes_only());
+    assert!(online.completed && lanes.completed);
+    assert!(
+        10 * online.time < 8 * lanes.time,
+        "{} against {}",
+        online.time,
+        lanes.time
+    );
+}
+
 /// On a clustered map (testMixed44: 59 Close cells of 892 in small groups far apart),
 /// covering lone groups on the spot saves most of the tour's travel (`isolated_percent` 0
 /// turns only the groups off: single cells the tour would detour for are still covered).

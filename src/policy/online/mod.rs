@@ -9,8 +9,9 @@
 //!   and is taken up again each time the cells known have doubled ([`dense::Review`]): the
 //!   cells round the start need not be like the rest of the map. A review compares what the
 //!   plans would still take, from the Close share of the cells learned since the last one:
-//!   the tree's tours left against the lanes' estimate ([`lanes::Lanes::time_left`]); the
-//!   lanes hand over to a fresh tree only where those cells are also `dense_percent` % Close.
+//!   the tree's tours left against the lanes' estimate ([`lanes::Lanes::time_left`]), a
+//!   fresh tree being planned to be weighed when a Low move per cell left is below the
+//!   lanes; a turn must save a twentieth.
 //! - Otherwise the footprint is cut into lanes walked boustrophedon-wise and chained across
 //!   gaps by ground travel ([`ground`]: a notch in a ragged border is flown around): diagonal
 //!   ones (a diagonal High step sees five new cells) unless cardinal 3-wide ones are clearly
@@ -186,26 +187,23 @@ impl Policy for OnlinePolicy {
         } else if let Some(review) = &mut self.review
             && let Some(sample) = review.due(view.info, view.time, drones, params.dense_percent)
         {
-            // The plan estimated to take less from here on: the tree's tours left are known
-            // to the step, a fresh tree takes a Low move per cell not covered, the lanes'
-            // cost is estimated from the cells learned last.
+            // The plan estimated to take less from here on, the lanes' cost estimated from
+            // the cells learned last against a tree's tours (known to the step), a fresh
+            // tree planned only when a Low move per cell not covered is below the lanes.
             let lanes = plan.time_left(view, sample.recent);
             match &self.tree {
-                Some(tree) if lanes < tree.time_left() => self.tree = None,
-                None => {
-                    plant = 100.0 * sample.recent >= f64::from(params.dense_percent)
-                        && TREE_CELL_COST * sample.uncovered < lanes
+                Some(tree) if clearly_less(lanes, tree.time_left()) => self.tree = None,
+                None if TREE_CELL_COST * sample.uncovered < lanes => {
+                    let tree = low_sweep_from(view.info, plan.start, &positions(view));
+                    if clearly_less(tree.time_left(), lanes) {
+                        self.tree = Some(tree);
+                    }
                 }
-                Some(_) => {}
+                _ => {}
             }
         }
         if plant && self.tree.is_none() {
-            let drones: Vec<(Drone, DronePosition)> = view
-                .ensemble
-                .iter()
-                .map(|&(d, s)| (d, s.position()))
-                .collect();
-            self.tree = Some(low_sweep_from(view.info, plan.start, &drones));
+            self.tree = Some(low_sweep_from(view.info, plan.start, &positions(view)));
         }
         if let Some(tree) = &mut self.tree {
             return tree.next_move(view);
@@ -249,6 +247,21 @@ impl Policy for OnlinePolicy {
         }
         items
     }
+}
+
+/// Whether a plan estimated at `a` steps is worth turning to from one at `b`: by a
+/// twentieth at least, since the lanes' estimate is rough (on the nominal maps a turn to a
+/// tree estimated 2–5 % cheaper was as often dearer) and a turn sends the drones elsewhere.
+fn clearly_less(a: u64, b: u64) -> bool {
+    20 * a < 19 * b
+}
+
+/// Where each drone is.
+fn positions(view: &WorldView<'_>) -> Vec<(Drone, DronePosition)> {
+    view.ensemble
+        .iter()
+        .map(|&(d, s)| (d, s.position()))
+        .collect()
 }
 
 impl PersistentPolicy for OnlinePolicy {
