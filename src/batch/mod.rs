@@ -24,7 +24,7 @@ use crate::policy::{PersistentPolicy, Policy, PolicyContext, PolicyError, Policy
 use crate::world::{Environment, Outcome, Scenario, ScenarioConfig, Time, WorldState};
 
 pub use guard::{catch, install_quiet_hook};
-pub use plan::{ScenarioKey, Shard, done};
+pub use plan::{Done, Matcher, Plan, Seeds, Shard};
 
 /// Default for [`Settings::stall_limit`].
 pub const DEFAULT_STALL_LIMIT: Time = 20_000;
@@ -215,7 +215,11 @@ fn evaluate_with(
             time_limit: outcome.time.min(config.time_limit),
             ..config
         };
-        Replay::record(&environment, &config, settings.policy.clone(), &outcome)
+        let mut replay = Replay::record(&environment, &config, settings.policy.clone(), &outcome);
+        replay.map = std::path::Path::new(&env.name)
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned());
+        replay
     });
     Evaluation { line, replay }
 }

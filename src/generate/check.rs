@@ -9,8 +9,9 @@ use super::SpecError;
 
 /// Largest width or height a spec may ask for; also the bound on every length in cells.
 pub const MAX_SIDE: u32 = 10_000;
-/// Most holes one leaf may ask for.
-pub const MAX_HOLES: u32 = 10_000;
+/// Most holes one leaf may ask for: each one scans the footprint for its centre, so an
+/// unbounded count (10^9 once) is an unbounded run.
+pub const MAX_HOLES: u32 = 1000;
 /// Most branches one mixture may have.
 pub const MAX_BRANCHES: usize = 1_000;
 /// Most bands a `linear` map may have.

@@ -35,7 +35,7 @@ pub use mstc::MultiRobotSpanningTreeCoverage;
 pub use online::{OnlineParams, OnlinePolicy};
 pub use random::RandomPolicy;
 pub use registry::{PolicyEntry, build};
-pub use rerun::{RerunError, rerun};
+pub use rerun::{Programs, Rerun, RerunError, rerun};
 pub use script::{ScriptError, ScriptPolicy};
 pub use stc::SpanningTreeCoverage;
 

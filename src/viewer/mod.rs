@@ -3,9 +3,15 @@
 //! the macroquad window (`window`, built with the feature `viewer`), which only translates
 //! input and draws the same [`Scene`](crate::render::Scene) the CPU renderer draws.
 
+#[cfg(feature = "viewer")]
+pub mod display;
+pub mod input;
 pub mod overlay;
+mod picture;
 pub mod session;
 pub mod state;
+#[cfg(test)]
+mod tests;
 #[cfg(feature = "viewer")]
 pub mod window;
 

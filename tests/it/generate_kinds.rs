@@ -419,7 +419,7 @@ fn every_count_in_a_spec_has_a_maximum_and_is_refused_at_once_beyond_it() {
     let cases = [
         (
             r#"{"bernoulli": {"close_probability": 0.2, "width": 50, "height": 50, "holes": {"count": 1000000000, "max_radius": 3}}}"#.to_string(),
-            "bernoulli.holes.count: 1000000000 is out of range (from 0 to 10000)",
+            "bernoulli.holes.count: 1000000000 is out of range (from 0 to 1000)",
         ),
         (
             r#"{"clustered": {"close_probability": 0.2, "neighbor_effect": 0.2, "width": 50, "height": 50, "holes": {"count": 3, "max_radius": 4000000000}}}"#.to_string(),
