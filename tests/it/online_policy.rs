@@ -268,22 +268,12 @@ fn online_changes_course_when_the_first_cells_contradict_the_start() {
 /// the lanes: well under the tree alone (`mstc`), which sweeps the Far side Low too.
 #[test]
 fn online_turns_to_the_lanes_when_a_close_start_proves_a_coast() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("environments/suite/coast/sparse-close-start/map-0000.env");
-    let env = load(&path);
+    let env = suite_map("coast/sparse-close-start/map-0000.env");
     let start = env
         .patch(env.footprint().default_start())
         .map(|p| p.detail());
     assert_eq!(start, Some(DetailReq::Close));
-    let online = run(&env, &config(3));
-    let tree = run_policy(&env, &config(3), PolicySpec::named("mstc"));
-    assert!(online.completed && tree.completed);
-    assert!(
-        10 * online.time < 8 * tree.time,
-        "{} against {}",
-        online.time,
-        tree.time
-    );
+    assert_online_beats_by_a_fifth(&env, PolicySpec::named("mstc"));
 }
 
 /// A building (walls out of bounds, 37 % Close, a Far start): too sparse for the first
@@ -292,17 +282,28 @@ fn online_turns_to_the_lanes_when_a_close_start_proves_a_coast() {
 /// cheaper than the lanes' estimate and turns to it: well under the lanes alone.
 #[test]
 fn online_turns_to_the_tree_where_walls_cut_the_lanes_short() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("environments/suite/building/small/map-0003.env");
-    let env = load(&path);
-    let online = run(&env, &config(3));
-    let lanes = run_policy(&env, &config(3), lanes_only());
-    assert!(online.completed && lanes.completed);
+    let env = suite_map("building/small/map-0003.env");
+    assert_online_beats_by_a_fifth(&env, lanes_only());
+}
+
+fn suite_map(name: &str) -> Arc<Environment> {
+    load(
+        &Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("environments/suite")
+            .join(name),
+    )
+}
+
+/// With 3 drones, `online` takes under four fifths of `other`'s time on `env`.
+fn assert_online_beats_by_a_fifth(env: &Arc<Environment>, other: PolicySpec) {
+    let online = run(env, &config(3));
+    let other = run_policy(env, &config(3), other);
+    assert!(online.completed && other.completed);
     assert!(
-        10 * online.time < 8 * lanes.time,
+        10 * online.time < 8 * other.time,
         "{} against {}",
         online.time,
-        lanes.time
+        other.time
     );
 }
 
