@@ -356,15 +356,15 @@ fn every_count_in_a_spec_has_a_maximum() {
     let over = [
         (
             leaf(0, 1_000_000_000, 1),
-            "clustered.holes.count: 1000000000 is more than the maximum, 1000",
+            "clustered.holes.count: 1000000000 is out of range (from 0 to 1000)",
         ),
         (
             leaf(0, 1, u32::MAX),
-            "clustered.holes.max_radius: 4294967295 is more than the maximum, 10000",
+            "clustered.holes.max_radius: 4294967295 is out of range (from 0 to 10000)",
         ),
         (
             leaf(MAX_SIDE + 1, 1, 1),
-            "clustered.border_variation: 10001 is more than the maximum, 10000",
+            "clustered.border_variation: 10001 is out of range (from 0 to 10000)",
         ),
     ];
     for (text, expected) in over {

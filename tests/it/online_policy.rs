@@ -259,6 +259,51 @@ fn online_changes_course_when_the_first_cells_contradict_the_start() {
     );
 }
 
+/// A coast whose start lies on its Close side: the cells round the start say dense and the
+/// tree begins, but as the cells known double the judgement is taken up again on all of them,
+/// and the wide Far side, seen by the drones whose tree segments lie there, turns the team to
+/// the lanes: well under the tree alone (`mstc`), which sweeps the Far side Low too.
+#[test]
+fn online_turns_to_the_lanes_when_a_close_start_proves_a_coast() {
+    let env = suite_map("coast/sparse-close-start/map-0000.env");
+    let start = env
+        .patch(env.footprint().default_start())
+        .map(|p| p.detail());
+    assert_eq!(start, Some(DetailReq::Close));
+    assert_online_beats_by_a_fifth(&env, PolicySpec::named("mstc"));
+}
+
+/// A building (walls out of bounds, 37 % Close, a Far start): too sparse for the first
+/// judgement, but its walls cut the lanes into short rows and long jumps, and once the cells
+/// known have doubled a few times the review finds a spanning tree of the cells left clearly
+/// cheaper than the lanes' estimate and turns to it: well under the lanes alone.
+#[test]
+fn online_turns_to_the_tree_where_walls_cut_the_lanes_short() {
+    let env = suite_map("building/small/map-0003.env");
+    assert_online_beats_by_a_fifth(&env, lanes_only());
+}
+
+fn suite_map(name: &str) -> Arc<Environment> {
+    load(
+        &Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("environments/suite")
+            .join(name),
+    )
+}
+
+/// With 3 drones, `online` takes under four fifths of `other`'s time on `env`.
+fn assert_online_beats_by_a_fifth(env: &Arc<Environment>, other: PolicySpec) {
+    let online = run(env, &config(3));
+    let other = run_policy(env, &config(3), other);
+    assert!(online.completed && other.completed);
+    assert!(
+        10 * online.time < 8 * other.time,
+        "{} against {}",
+        online.time,
+        other.time
+    );
+}
+
 /// On a clustered map (testMixed44: 59 Close cells of 892 in small groups far apart),
 /// covering lone groups on the spot saves most of the tour's travel (`isolated_percent` 0
 /// turns only the groups off: single cells the tour would detour for are still covered).
