@@ -149,13 +149,22 @@ fn signal_ends_everything(command: &str, signal: i32) {
             vec!["verify", "--rerun", "--allow-cmd", replay.to_str().unwrap()]
         }
     };
-    let mut oprc = Command::new(OPRC)
-        .args(&args)
+    let mut oprc = Command::new(OPRC);
+    oprc.args(&args)
         .stdin(Stdio::null())
         .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("oprc starts");
+        .stderr(Stdio::null());
+    // A suite started under `nohup` or with `&` from a script hands its children SIGHUP or
+    // SIGINT ignored, and an ignored signal ends nothing: oprc gets the default action.
+    // SAFETY: signal(2) is async-signal-safe, between fork and exec.
+    unsafe {
+        use std::os::unix::process::CommandExt;
+        oprc.pre_exec(move || {
+            libc::signal(signal, libc::SIG_DFL);
+            Ok(())
+        });
+    }
+    let mut oprc = oprc.spawn().expect("oprc starts");
     let pids = setup.pids(&mut oprc);
     assert_eq!(pids.len(), 3, "{pids:?}");
     // SAFETY: kill(2) on our own child.
