@@ -40,6 +40,9 @@ BASELINES = ["lsp", "hsfp", "stc", "mstc", "mfc"]
 # Lsp with one drone takes over a million steps on the largest suite maps.
 SUITE_TIME_LIMIT = 5_000_000
 DRONES = [1, 3, 8]
+# One drone is left out of the map families section: online's planning on the large building
+# maps with one drone ran for over 20 minutes of CPU without finishing (issue 14, point 4).
+FAMILY_DRONES = [3, 8]
 README_TABLE = "policies"
 
 
@@ -370,10 +373,11 @@ def map_families(ctx):
 
     tables = []
     for family in families:
-        rows = [[f"`{p}`"] + [cell(lines(family, p, n)) for n in DRONES] for p in policies]
-        maps = len(valid(lines(family, "online", DRONES[0])))
+        rows = [[f"`{p}`"] + [cell(lines(family, p, n)) for n in FAMILY_DRONES]
+                for p in policies]
+        maps = len(valid(lines(family, "online", FAMILY_DRONES[0])))
         tables.append(f"### {family} ({maps} maps)\n\n"
-                      + table(["policy"] + [f"{n} drone{'s' if n > 1 else ''}" for n in DRONES],
+                      + table(["policy"] + [f"{n} drones" for n in FAMILY_DRONES],
                               rows))
     worst = []
     for n in [3, 8]:
@@ -401,7 +405,9 @@ def map_families(ctx):
             f"Every family of the benchmark suite (`{SUITE}/FAMILY/`, made by "
             "`scripts/make_suite.sh` from `environments/specs/suite/`) and the nominal maps, no "
             f"dropout, seed 0, `oprc batch {SUITE}/FAMILY --policy P --drones N --time-limit "
-            f"{SUITE_TIME_LIMIT}`. Each cell: mean coverage time over the completed scenarios, "
+            f"{SUITE_TIME_LIMIT}`, 3 and 8 drones (one drone is not measured: `online`'s "
+            "planning with one drone on the large building maps is too slow for this script, "
+            "see issue 14). Each cell: mean coverage time over the completed scenarios, "
             "and in brackets the mean of coverage time / lower bound. Then, with 3 and 8 drones, "
             "the maps where `online` is furthest behind the best of `lsp`, `hsfp`, `stc`, `mstc` "
             "and `mfc` (issue 14 asks for at most 1.05 ×; the ignored test "
