@@ -56,16 +56,11 @@ pub fn flatten(scene: &Scene) -> Scene {
     if area < 0.5 * width * height {
         return scene.clone();
     }
-    let kept: Vec<Rect> = panels
+    let (dropped, kept): (Vec<usize>, Vec<Rect>) = panels
         .iter()
         .filter(|p| p.2 == color)
-        .map(|p| p.1)
-        .collect();
-    let dropped: Vec<usize> = panels
-        .iter()
-        .filter(|p| p.2 == color)
-        .map(|p| p.0)
-        .collect();
+        .map(|p| (p.0, p.1))
+        .unzip();
     let mut commands: Vec<Command> = uncovered(&window, &kept)
         .into_iter()
         .map(|rect| Command::Rect {

@@ -238,6 +238,16 @@ pub struct Scene {
 }
 
 impl Scene {
+    /// The text of every text command, in drawing order.
+    pub fn texts(&self) -> Vec<String> {
+        self.commands
+            .iter()
+            .filter_map(|c| match c {
+                Command::Text { text, .. } => Some(text.clone()),
+                _ => None,
+            })
+            .collect()
+    }
     pub fn new(width: u32, height: u32, background: Color) -> Scene {
         Scene {
             width,

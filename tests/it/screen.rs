@@ -64,17 +64,6 @@ fn picture(replay: &Replay, layout: &Layout, options: &ScreenOptions) -> Screen 
     screen::of_timelines(layout, &[(&timeline, &info)], options)
 }
 
-fn texts(scene: &Scene) -> Vec<String> {
-    scene
-        .commands
-        .iter()
-        .filter_map(|c| match c {
-            Command::Text { text, .. } => Some(text.clone()),
-            _ => None,
-        })
-        .collect()
-}
-
 #[test]
 fn nothing_a_map_draws_falls_outside_its_panel_at_any_zoom_and_pan() {
     let replay = mixed1_with_a_failure();
@@ -198,7 +187,7 @@ fn twenty_drones_get_twenty_distinct_colours_on_the_map_and_in_the_table() {
     // At deployment they share the start: one icon, a count of 20.
     let start = picture(&replay, &layout, &ScreenOptions::default());
     assert_eq!(icon_colours(&start).len(), 1);
-    assert!(texts(&start.scene).contains(&"×20".to_string()));
+    assert!(start.scene.texts().contains(&"×20".to_string()));
     // The drone table gives each its colour (in a window tall enough for 20 rows).
     let tall = picture(&replay, &Layout::new(1280, 1600), &ScreenOptions::default());
     let table: BTreeSet<Color> = tall
@@ -318,7 +307,7 @@ fn every_colour_a_map_uses_has_a_legend_entry_and_every_entry_is_shown() {
             unexplained.is_empty(),
             "no legend entry for {unexplained:?}"
         );
-        let shown = texts(&screen.scene);
+        let shown = screen.scene.texts();
         for mark in &screen.marks {
             assert!(
                 shown.iter().any(|t| t == mark.label()),
@@ -334,7 +323,7 @@ fn the_header_holds_the_replays_fields() {
     replay.map = Some("testMixed1".to_string());
     replay.policy.params.insert("k".into(), 3.into());
     let screen = picture(&replay, &Layout::new(1280, 720), &ScreenOptions::default());
-    let shown = texts(&screen.scene);
+    let shown = screen.scene.texts();
     let header = &shown[..]
         .iter()
         .find(|t| t.starts_with("random(k=3)"))
@@ -368,7 +357,9 @@ fn the_header_holds_the_replays_fields() {
             .run();
         Replay::record(&env, &config, spec, &outcome)
     };
-    let shown = texts(&picture(&hsfp, &Layout::new(1280, 720), &ScreenOptions::default()).scene);
+    let shown = picture(&hsfp, &Layout::new(1280, 720), &ScreenOptions::default())
+        .scene
+        .texts();
     assert!(
         shown
             .iter()
@@ -534,7 +525,7 @@ fn exported_frames_time_line_marks_the_failure_in_the_drones_colour() {
     });
     assert!(marker);
     // The axis is labelled in round steps up to the end.
-    let shown = texts(&screen.scene);
+    let shown = screen.scene.texts();
     for t in ["0", "500", "1000", "1500"] {
         assert!(shown.contains(&t.to_string()), "{t} missing");
     }

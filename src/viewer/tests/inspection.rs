@@ -12,7 +12,7 @@ fn a_failed_drone_is_selected_by_a_click_tab_and_its_row_and_says_when_it_failed
     let c = known.cell_square((0, 0)).center();
     s.update(&[Input::MouseDown(c), Input::MouseUp(c)], 0.0);
     assert_eq!(s.selected(), Some(Drone(2)));
-    let texts = texts(&s.scene());
+    let texts = s.scene().texts();
     assert!(
         texts
             .iter()
@@ -77,7 +77,7 @@ fn hovering_a_cell_tells_its_class_what_is_known_and_who_saw_it_when() {
             "covered later, at t = 34 by drone 1",
         ]
     );
-    let texts = texts(&s.scene());
+    let texts = s.scene().texts();
     assert!(texts.contains(&"covered later, at t = 34 by drone 1".to_string()));
     // The same cell on the environment map says the same (the cell under the cursor is
     // the same cell in every map).
@@ -111,7 +111,7 @@ fn two_replays_play_on_one_timeline_each_at_its_own_end_when_shorter() {
     // Three panels (the environment and a knowledge map each), titled A and B.
     let screen = s.screen();
     assert_eq!(screen.regions.panels.len(), 3);
-    let texts = texts(&screen.scene);
+    let texts = screen.scene.texts();
     assert!(
         texts.iter().any(|t| t.starts_with("A · script")),
         "{texts:?}"

@@ -269,17 +269,6 @@ fn with_a_failure() -> ViewerState {
     ViewerState::new(Session::from_replay(&r).unwrap(), 1280, 720)
 }
 
-fn texts(scene: &crate::render::Scene) -> Vec<String> {
-    scene
-        .commands
-        .iter()
-        .filter_map(|c| match c {
-            Command::Text { text, .. } => Some(text.clone()),
-            _ => None,
-        })
-        .collect()
-}
-
 #[test]
 fn dragging_off_the_bar_pans_and_fit_resets() {
     let mut s = hsfp();
@@ -360,7 +349,9 @@ fn manual_commands_are_checked_and_the_step_runs_once_every_drone_has_one() {
     // Stepping waits for the commands.
     s.update(&[Input::StepForward], 0.0);
     assert_eq!(s.time(), 0);
-    let said: usize = texts(&s.scene())
+    let said: usize = s
+        .scene()
+        .texts()
         .iter()
         .map(|t| t.matches("waiting for a command: drone 1, 2").count())
         .sum();
@@ -494,7 +485,7 @@ fn the_help_lists_the_keys_of_the_mode_and_w_only_where_there_is_a_session_to_sa
     let mut s = hsfp();
     let plain = s.scene().commands.len();
     s.update(&[Input::ToggleHelp], 0.0);
-    let with = texts(&s.scene());
+    let with = s.scene().texts();
     assert!(s.scene().commands.len() > plain);
     assert!(with.contains(&"play / pause".to_string()));
     assert!(with.contains(&"go to a time step (type it, Enter)".to_string()));
